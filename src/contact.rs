@@ -1,0 +1,201 @@
+//! The contact laws: linear normal and shear springs, the contact bond that breaks in tension
+//! or shear, and Coulomb slip once unbonded (PFC2D contact-bond model).
+
+use crate::material::Material;
+use crate::math::{Real, Vec2, perp};
+use serde::{Deserialize, Serialize};
+
+/// Whether a particle pair is held by a contact bond.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondState {
+    /// Never bonded: compression and friction only.
+    Unbonded,
+    /// Carries tension and shear up to the bond strengths.
+    Intact,
+    /// Was bonded and broke; behaves as unbonded, never heals.
+    Broken,
+}
+
+/// How a bond failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BreakMode {
+    Tension,
+    Shear,
+}
+
+/// One bond failure, recorded when it happens.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BondBreak {
+    pub step: u64,
+    pub time_s: Real,
+    /// Contact point at the moment of failure (m).
+    pub position: Vec2,
+    pub mode: BreakMode,
+    pub i: u32,
+    pub j: u32,
+}
+
+/// Persistent state of a particle pair that is, or may soon be, in contact (`i < j`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Contact {
+    pub i: u32,
+    pub j: u32,
+    /// Shear force along the tangent `perp(n)`, `n` pointing from i to j (N per m depth).
+    pub shear_force: Real,
+    pub bond: BondState,
+}
+
+impl Contact {
+    pub fn new(i: u32, j: u32) -> Self {
+        Contact {
+            i,
+            j,
+            shear_force: 0.0,
+            bond: BondState::Unbonded,
+        }
+    }
+}
+
+/// Stiffnesses, strengths and friction of particle–particle contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLaw {
+    /// Normal stiffness (N/m per m depth).
+    pub kn: Real,
+    /// Shear stiffness (N/m per m depth).
+    pub ks: Real,
+    /// Bond tensile strength Tn (N per m depth).
+    pub tensile_strength: Real,
+    /// Bond shear strength Ts (N per m depth).
+    pub shear_strength: Real,
+    pub friction: Real,
+}
+
+impl ContactLaw {
+    pub fn from_material(m: &Material) -> Self {
+        ContactLaw {
+            kn: m.kn(),
+            ks: m.ks(),
+            tensile_strength: m.bond_normal_strength_n_per_m,
+            shear_strength: m.bond_shear_strength_n_per_m,
+            friction: m.friction,
+        }
+    }
+}
+
+/// The two bodies' kinematics at a contact, as seen by the force law.
+pub struct PairKinematics {
+    /// Unit normal from the first body to the second.
+    pub normal: Vec2,
+    /// Overlap (m); negative is a gap.
+    pub overlap: Real,
+    /// Tangential velocity of the second body's contact point relative to the first's (m/s).
+    pub tangential_velocity: Real,
+}
+
+/// What a contact contributes in one step.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ContactOutcome {
+    /// Normal force, compression positive (N per m depth).
+    pub normal_force: Real,
+    /// Shear force along `perp(normal)` acting on the second body.
+    pub shear_force: Real,
+    /// Elastic energy stored after the update (J per m depth).
+    pub strain_energy: Real,
+    /// Energy dissipated by Coulomb slip in this step.
+    pub friction_loss: Real,
+    /// Elastic energy released by a bond failure in this step.
+    pub break_loss: Real,
+    pub broke: Option<BreakMode>,
+}
+
+/// Updates one contact over a step of length `dt` and returns its forces and energies.
+///
+/// The normal force is total (`kn · overlap`), the shear force incremental, so slip history is
+/// kept. Energies are exact for linear springs: the slip loss is the elastic energy the Coulomb
+/// cap removes, and a break releases the bond's stored energy beyond what the unbonded contact keeps.
+pub fn update_contact(
+    law: &ContactLaw,
+    shear_force: &mut Real,
+    bond: &mut BondState,
+    kin: &PairKinematics,
+    dt: Real,
+) -> ContactOutcome {
+    let intact = *bond == BondState::Intact;
+    if !intact && kin.overlap <= 0.0 {
+        let released = 0.5 * *shear_force * *shear_force / law.ks;
+        *shear_force = 0.0;
+        return ContactOutcome {
+            friction_loss: released,
+            ..Default::default()
+        };
+    }
+    let mut fn_ = law.kn * kin.overlap;
+    let mut fs = *shear_force - law.ks * kin.tangential_velocity * dt;
+    let elastic = |fn_: Real, fs: Real| 0.5 * fn_ * fn_ / law.kn + 0.5 * fs * fs / law.ks;
+
+    let mut broke = None;
+    if intact {
+        if -fn_ >= law.tensile_strength {
+            broke = Some(BreakMode::Tension);
+        } else if fs.abs() >= law.shear_strength {
+            broke = Some(BreakMode::Shear);
+        }
+        if broke.is_none() {
+            *shear_force = fs;
+            return ContactOutcome {
+                normal_force: fn_,
+                shear_force: fs,
+                strain_energy: elastic(fn_, fs),
+                ..Default::default()
+            };
+        }
+        *bond = BondState::Broken;
+    }
+    let before = elastic(fn_, fs);
+    fn_ = fn_.max(0.0);
+    let limit = law.friction * fn_;
+    if fs.abs() > limit {
+        fs = limit.copysign(fs);
+    }
+    let after = elastic(fn_, fs);
+    let (mut friction_loss, mut break_loss) = (0.0, 0.0);
+    if broke.is_some() {
+        break_loss = before - after;
+    } else {
+        friction_loss = before - after;
+    }
+    *shear_force = fs;
+    ContactOutcome {
+        normal_force: fn_,
+        shear_force: fs,
+        strain_energy: after,
+        friction_loss,
+        break_loss,
+        broke,
+    }
+}
+
+/// Geometry of a disk pair: normal from i to j, overlap and tangential relative velocity.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn pair_kinematics(
+    pi: Vec2,
+    pj: Vec2,
+    ri: Real,
+    rj: Real,
+    vi: Vec2,
+    vj: Vec2,
+    wi: Real,
+    wj: Real,
+) -> PairKinematics {
+    let d = pj - pi;
+    let dist = d.norm();
+    let normal = if dist > 0.0 { d / dist } else { Vec2::x() };
+    let t = perp(normal);
+    PairKinematics {
+        normal,
+        overlap: ri + rj - dist,
+        tangential_velocity: (vj - vi).dot(&t) - wj * rj - wi * ri,
+    }
+}

@@ -1,0 +1,53 @@
+//! The energy ledger: where the work put in by the walls went, step by step.
+
+use crate::math::Real;
+use serde::{Deserialize, Serialize};
+
+/// Energies in J per metre depth at the current step. Stored terms (`strain`, `kinetic`) are
+/// state; the others accumulate. The balance
+/// `initial + boundary_work = strain + kinetic + damping + friction + bond_break`
+/// holds up to the integrator's O(Δt²) error.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergyLedger {
+    /// Stored plus dissipated energy at step 0 (packing stress, initial velocities).
+    pub initial: Real,
+    /// Work done by all walls on the particles.
+    pub boundary_work: Real,
+    /// Elastic energy in all contacts and bonds, ½Fn²/kn + ½Fs²/ks.
+    pub strain: Real,
+    /// Translational plus rotational kinetic energy at synchronised (full-step) velocities.
+    pub kinetic: Real,
+    /// Dissipated by local damping.
+    pub damping: Real,
+    /// Dissipated by Coulomb slip.
+    pub friction: Real,
+    /// Elastic energy released when bonds broke.
+    pub bond_break: Real,
+}
+
+impl EnergyLedger {
+    /// Energy put in: the initial energy plus the boundary work.
+    pub fn input(&self) -> Real {
+        self.initial + self.boundary_work
+    }
+
+    /// Energy accounted for: stored plus dissipated.
+    pub fn accounted(&self) -> Real {
+        self.strain + self.kinetic + self.damping + self.friction + self.bond_break
+    }
+
+    /// `input − accounted` (J per m depth); zero for a perfect integrator.
+    pub fn balance_error(&self) -> Real {
+        self.input() - self.accounted()
+    }
+
+    /// The balance error relative to the largest energy flow, so that it reads as a fraction.
+    pub fn relative_balance_error(&self) -> Real {
+        let scale = self
+            .input()
+            .abs()
+            .max(self.accounted().abs())
+            .max(Real::MIN_POSITIVE);
+        self.balance_error().abs() / scale
+    }
+}

@@ -1,0 +1,104 @@
+//! The one error type of the crate; the C ABI and FMI layers map it to their own codes.
+
+use std::fmt;
+
+/// Everything that can go wrong, with enough context to act on.
+#[derive(Debug)]
+pub enum Error {
+    /// A user-supplied value is outside its allowed range (or not finite).
+    InvalidInput {
+        field: String,
+        value: String,
+        allowed: String,
+    },
+    /// The explicit integration became unstable; `step` is the step at which it was detected.
+    Diverged {
+        step: u64,
+        time_s: f64,
+        cause: String,
+    },
+    /// A material name that is not built in and is not a readable file.
+    UnknownMaterial { name: String, known: Vec<String> },
+    /// A file that could not be parsed; `what` says which kind of file.
+    Parse { what: String, detail: String },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    /// A run ended without the result it exists for (e.g. no peak before the strain limit).
+    NoResult(String),
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    pub fn invalid(field: &str, value: impl fmt::Display, allowed: &str) -> Self {
+        Error::InvalidInput {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+
+    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.display().to_string(),
+            source,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => write!(f, "invalid value for `{field}`: {value} (allowed: {allowed})"),
+            Error::Diverged {
+                step,
+                time_s,
+                cause,
+            } => write!(
+                f,
+                "simulation diverged at step {step} (t = {time_s:.6e} s): {cause}"
+            ),
+            Error::UnknownMaterial { name, known } => write!(
+                f,
+                "unknown material `{name}`: not a built-in material ({}) and not a readable material file",
+                known.join(", ")
+            ),
+            Error::Parse { what, detail } => write!(f, "malformed {what}: {detail}"),
+            Error::Io { path, source } => write!(f, "{path}: {source}"),
+            Error::NoResult(msg) => write!(f, "{msg}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+/// Checks that `value` is finite and inside `[lo, hi]` (bounds inclusive unless stated by `allowed`).
+pub fn check_range(field: &str, value: f64, lo: f64, hi: f64, allowed: &str) -> Result<()> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, value, allowed))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub fn check_positive(field: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(field, value, "a finite number > 0"))
+    }
+}

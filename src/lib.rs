@@ -1,0 +1,24 @@
+//! rockcut: a 2D bonded-particle discrete element model (PFC2D contact-bond style) of hard rock,
+//! calibrated with UCS, Brazilian and fracture-toughness tests, for simulating disc-cutter
+//! indentation as in a linear cutting machine.
+//!
+//! SI units inside (m, kg, s, N, Pa, J); the model is 2D with unit depth, so forces are N per
+//! metre of depth and energies J per metre. See `docs/architecture.md` for the module map and
+//! the order of one time step.
+#![deny(unsafe_code)]
+
+pub mod contact;
+pub mod energy;
+pub mod error;
+pub mod material;
+pub mod math;
+pub mod neighbor;
+pub mod output;
+pub mod particles;
+pub mod sim;
+pub mod specimen;
+pub mod wall;
+
+pub use error::{Error, Result};
+pub use material::Material;
+pub use sim::{SimConfig, Simulation};

@@ -1,0 +1,156 @@
+//! Micro properties of a synthetic rock (the PFC2D contact-bond model), their validation,
+//! and the built-in material files.
+
+use crate::error::{Error, Result, check_positive, check_range};
+use crate::math::{DEPTH_M, Real};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How particle radii are drawn between `radius_min_m` and `radius_max_m`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RadiusDistribution {
+    Uniform,
+    /// Normal with mean at the midpoint and standard deviation a quarter of the range, truncated.
+    Normal,
+}
+
+/// Micro properties of a bonded-particle rock. Strengths and stiffnesses are per metre of
+/// out-of-plane depth (2D, unit thickness), as in PFC2D.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub name: String,
+    /// Grain density (kg/m³).
+    pub density_kg_per_m3: Real,
+    /// Contact modulus Ec (Pa): contact normal stiffness `kn = Ec · L` (N/m), particle
+    /// stiffnesses `2 Ec L` in series.
+    pub contact_modulus_pa: Real,
+    /// Ratio kn/ks of normal to shear contact stiffness (paper: 4).
+    pub stiffness_ratio: Real,
+    /// Contact-bond normal (tensile) strength Tn (N per m depth).
+    pub bond_normal_strength_n_per_m: Real,
+    /// Contact-bond shear strength Ts (N per m depth).
+    pub bond_shear_strength_n_per_m: Real,
+    /// Coulomb friction coefficient μ of unbonded contacts.
+    pub friction: Real,
+    pub radius_min_m: Real,
+    pub radius_max_m: Real,
+    pub radius_distribution: RadiusDistribution,
+    /// Target 2D porosity of generated specimens, in (0, 1).
+    pub porosity: Real,
+}
+
+/// Built-in materials: data files shipped in `materials/`, compiled in so the binary is self-contained.
+const BUILT_IN: &[(&str, &str)] = &[(
+    "idaho-basalt",
+    include_str!("../materials/idaho-basalt.toml"),
+)];
+
+impl Material {
+    /// Contact normal stiffness kn (N/m per m depth).
+    pub fn kn(&self) -> Real {
+        self.contact_modulus_pa * DEPTH_M
+    }
+
+    /// Contact shear stiffness ks (N/m per m depth).
+    pub fn ks(&self) -> Real {
+        self.kn() / self.stiffness_ratio
+    }
+
+    pub fn mean_radius_m(&self) -> Real {
+        0.5 * (self.radius_min_m + self.radius_max_m)
+    }
+
+    /// Names of the built-in materials.
+    pub fn built_in_names() -> Vec<String> {
+        BUILT_IN.iter().map(|(n, _)| n.to_string()).collect()
+    }
+
+    /// A built-in material by name, or a material file (TOML or JSON) by path.
+    pub fn load(name_or_path: &str) -> Result<Material> {
+        if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
+            return Material::from_toml(text);
+        }
+        let path = Path::new(name_or_path);
+        if !path.is_file() {
+            return Err(Error::UnknownMaterial {
+                name: name_or_path.to_string(),
+                known: Material::built_in_names(),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        if path.extension().is_some_and(|e| e == "json") {
+            let m: Material = serde_json::from_str(&text).map_err(|e| Error::Parse {
+                what: format!("material file {}", path.display()),
+                detail: e.to_string(),
+            })?;
+            m.validate()?;
+            Ok(m)
+        } else {
+            Material::from_toml(&text)
+        }
+    }
+
+    /// Parses and validates a material from TOML text.
+    pub fn from_toml(text: &str) -> Result<Material> {
+        let m: Material = toml::from_str(text).map_err(|e| Error::Parse {
+            what: "material (TOML)".into(),
+            detail: e.to_string(),
+        })?;
+        m.validate()?;
+        Ok(m)
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a Material always serializes")
+    }
+
+    /// Rejects values that would make the model meaningless or unstable.
+    pub fn validate(&self) -> Result<()> {
+        check_range(
+            "density_kg_per_m3",
+            self.density_kg_per_m3,
+            1.0,
+            1.0e5,
+            "1 to 1e5 kg/m³",
+        )?;
+        check_positive("contact_modulus_pa", self.contact_modulus_pa)?;
+        check_range(
+            "stiffness_ratio",
+            self.stiffness_ratio,
+            0.1,
+            100.0,
+            "kn/ks from 0.1 to 100",
+        )?;
+        check_positive(
+            "bond_normal_strength_n_per_m",
+            self.bond_normal_strength_n_per_m,
+        )?;
+        check_positive(
+            "bond_shear_strength_n_per_m",
+            self.bond_shear_strength_n_per_m,
+        )?;
+        check_range("friction", self.friction, 0.0, 10.0, "0 to 10")?;
+        check_positive("radius_min_m", self.radius_min_m)?;
+        check_positive("radius_max_m", self.radius_max_m)?;
+        if self.radius_max_m < self.radius_min_m {
+            return Err(Error::invalid(
+                "radius_max_m",
+                self.radius_max_m,
+                "≥ radius_min_m",
+            ));
+        }
+        if self.radius_max_m > 10.0 * self.radius_min_m {
+            return Err(Error::invalid(
+                "radius_max_m",
+                self.radius_max_m,
+                "at most 10 × radius_min_m",
+            ));
+        }
+        if !(self.porosity > 0.0 && self.porosity < 1.0) {
+            return Err(Error::invalid("porosity", self.porosity, "(0, 1) exclusive"));
+        }
+        Ok(())
+    }
+}

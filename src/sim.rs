@@ -1,0 +1,938 @@
+//! The simulation object: owns every piece of state (particles, contacts, walls, energy ledger,
+//! thread pool) and advances it one explicit time step at a time.
+//!
+//! One step, in order (time `t_n` to `t_{n+1}`):
+//! 1. rebuild candidate pairs if anything moved more than the Verlet skin allows;
+//! 2. contact forces at `x_n`: particle pairs in parallel, then particle–wall pairs
+//!    (shear increments use the half-step velocities `v_{n−½}`, bonds may break);
+//! 3. per particle, in parallel: sum its contact forces in a fixed order, add local damping,
+//!    kick `v_{n+½} = v_{n−½} + Δt (F + F_d)/m`, drift `x_{n+1} = x_n + Δt v_{n+½}`;
+//! 4. walls record their force and work, then move by their velocity;
+//! 5. the energy ledger is updated and the step is checked for divergence.
+//!
+//! Every parallel reduction runs over fixed-size chunks summed in order, so results are
+//! bit-identical for any number of threads.
+
+use crate::contact::{
+    BondBreak, BondState, Contact, ContactLaw, ContactOutcome, pair_kinematics, update_contact,
+};
+use crate::energy::EnergyLedger;
+use crate::error::{Error, Result, check_positive, check_range};
+use crate::material::Material;
+use crate::math::{Real, Vec2, perp};
+use crate::neighbor::{Incidence, candidate_pairs, candidate_wall_pairs};
+use crate::particles::Particles;
+use crate::wall::{Wall, WallContact, update_wall_contact};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Work items per parallel task; fixed so that reductions do not depend on the thread count.
+const CHUNK: usize = 1024;
+
+/// Bytes that open a serialized simulation, and the format version after them.
+const STATE_MAGIC: &[u8; 8] = b"RCUTSIM\0";
+const STATE_VERSION: u32 = 1;
+
+/// Numerical settings of a simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// PFC local damping coefficient α in [0, 1): `F_d = −α |F| sign(v)` per degree of freedom.
+    pub damping: Real,
+    /// Fraction of the critical time step that is used, in (0, 1].
+    pub safety_factor: Real,
+    /// A fixed time step (s) that overrides the critical-step estimate; for experts and tests.
+    pub timestep_s: Option<Real>,
+    /// Worker threads of this simulation's own pool (1–256).
+    pub threads: usize,
+    /// Verlet skin as a fraction of the mean radius, in (0, 2].
+    pub skin_fraction: Real,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            damping: 0.7,
+            safety_factor: 0.8,
+            timestep_s: None,
+            threads: 1,
+            skin_fraction: 0.2,
+        }
+    }
+}
+
+impl SimConfig {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.damping.is_finite() && (0.0..1.0).contains(&self.damping)) {
+            return Err(Error::invalid("damping", self.damping, "[0, 1)"));
+        }
+        if !(self.safety_factor.is_finite()
+            && self.safety_factor > 0.0
+            && self.safety_factor <= 1.0)
+        {
+            return Err(Error::invalid("safety_factor", self.safety_factor, "(0, 1]"));
+        }
+        if let Some(dt) = self.timestep_s {
+            check_positive("timestep_s", dt)?;
+        }
+        if !(1..=256).contains(&self.threads) {
+            return Err(Error::invalid("threads", self.threads, "1 to 256"));
+        }
+        if !(self.skin_fraction.is_finite()
+            && self.skin_fraction > 0.0
+            && self.skin_fraction <= 2.0)
+        {
+            return Err(Error::invalid("skin_fraction", self.skin_fraction, "(0, 2]"));
+        }
+        Ok(())
+    }
+}
+
+/// Force and moments of one particle pair at the current step.
+#[derive(Debug, Clone, Copy, Default)]
+struct PairForce {
+    /// Force on the pair's second particle; the first gets the opposite.
+    on_j: Vec2,
+    moment_i: Real,
+    moment_j: Real,
+}
+
+/// Force and moment a wall applies to one particle at the current step.
+#[derive(Debug, Clone, Copy, Default)]
+struct WallForce {
+    on_particle: Vec2,
+    moment: Real,
+}
+
+/// Energies and breaks summed over one chunk of contacts.
+#[derive(Default)]
+struct ContactSums {
+    strain: Real,
+    friction: Real,
+    bond_break: Real,
+    breaks: Vec<BondBreak>,
+}
+
+/// Kinetic energy, damping and motion extremes summed over one chunk of particles.
+#[derive(Default)]
+struct ParticleSums {
+    kinetic: Real,
+    damping: Real,
+    max_speed: Real,
+    max_drift: Real,
+    non_finite: bool,
+    /// Work done on the others by particles with prescribed motion.
+    driven_work: Real,
+}
+
+/// Data derived from the state, rebuilt after deserialization.
+#[derive(Default)]
+struct Derived {
+    pool: Option<Arc<rayon::ThreadPool>>,
+    incidence: Incidence,
+    wall_incidence: Incidence,
+    pair_forces: Vec<PairForce>,
+    wall_forces: Vec<WallForce>,
+}
+
+/// A 2D bonded-particle DEM simulation.
+#[derive(Serialize, Deserialize)]
+pub struct Simulation {
+    pub config: SimConfig,
+    pub material: Material,
+    law: ContactLaw,
+    pub particles: Particles,
+    contacts: Vec<Contact>,
+    pub walls: Vec<Wall>,
+    wall_contacts: Vec<WallContact>,
+    pub ledger: EnergyLedger,
+    /// Every bond failure so far, in the order it happened.
+    pub breaks: Vec<BondBreak>,
+    time_s: Real,
+    step: u64,
+    dt: Real,
+    skin: Real,
+    /// Positions at the last neighbour rebuild (Verlet skin test).
+    reference_pos: Vec<Vec2>,
+    /// Largest drift since the last rebuild, particles and walls.
+    max_particle_drift: Real,
+    max_wall_drift: Real,
+    wall_reference: Vec<Vec2>,
+    /// Work done by particles with prescribed motion so far (J per m depth).
+    driven_work: Real,
+    /// The next step re-baselines the ledger's initial energy (set when radii change).
+    rebase_energy: bool,
+    /// Set once the run has diverged; every later step fails with it.
+    diverged: Option<String>,
+    #[serde(skip)]
+    derived: Derived,
+}
+
+impl Simulation {
+    /// Builds a simulation of disks at `pos` with `radius`, bonded at the pairs `bonds`
+    /// (indices into the particle list), confined by `walls`. Stepping draws no random numbers;
+    /// randomness lives in the specimen generator, seeded there.
+    pub fn new(
+        material: &Material,
+        pos: Vec<Vec2>,
+        radius: Vec<Real>,
+        bonds: &[(u32, u32)],
+        walls: Vec<Wall>,
+        config: SimConfig,
+    ) -> Result<Simulation> {
+        material.validate()?;
+        config.validate()?;
+        if pos.len() != radius.len() {
+            return Err(Error::invalid(
+                "radius",
+                format!("{} radii for {} positions", radius.len(), pos.len()),
+                "one radius per particle",
+            ));
+        }
+        if pos.len() >= u32::MAX as usize / 2 {
+            return Err(Error::invalid("particles", pos.len(), "fewer than 2^31"));
+        }
+        for (k, (p, r)) in pos.iter().zip(&radius).enumerate() {
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(Error::invalid(
+                    &format!("position[{k}]"),
+                    format!("({}, {})", p.x, p.y),
+                    "finite coordinates (m)",
+                ));
+            }
+            check_positive(&format!("radius[{k}]"), *r)?;
+        }
+        for w in &walls {
+            for (field, v) in [
+                ("wall.a.x", w.a.x),
+                ("wall.a.y", w.a.y),
+                ("wall.b.x", w.b.x),
+                ("wall.b.y", w.b.y),
+            ] {
+                check_range(field, v, -1e6, 1e6, "finite coordinates (m)")?;
+            }
+            check_positive("wall.kn", w.kn)?;
+            check_positive("wall.ks", w.ks)?;
+            check_range("wall.friction", w.friction, 0.0, 10.0, "0 to 10")?;
+        }
+        let n = pos.len() as u32;
+        for &(i, j) in bonds {
+            if i >= n || j >= n || i == j {
+                return Err(Error::invalid(
+                    "bonds",
+                    format!("({i}, {j})"),
+                    &format!("two different particle indices below {n}"),
+                ));
+            }
+        }
+        let particles = Particles::new(pos, radius, material.density_kg_per_m3);
+        let mean_radius = particles.radius.iter().sum::<Real>() / particles.len().max(1) as Real;
+        let mut sim = Simulation {
+            law: ContactLaw::from_material(material),
+            material: material.clone(),
+            skin: config.skin_fraction * mean_radius,
+            config,
+            contacts: Vec::new(),
+            wall_reference: walls.iter().map(|w| w.a).collect(),
+            walls,
+            wall_contacts: Vec::new(),
+            ledger: EnergyLedger::default(),
+            breaks: Vec::new(),
+            time_s: 0.0,
+            step: 0,
+            dt: 0.0,
+            reference_pos: Vec::new(),
+            max_particle_drift: 0.0,
+            max_wall_drift: 0.0,
+            driven_work: 0.0,
+            rebase_energy: false,
+            diverged: None,
+            particles,
+            derived: Derived::default(),
+        };
+        let mut bonded: Vec<(u32, u32)> = bonds.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
+        bonded.sort_unstable();
+        bonded.dedup();
+        sim.contacts = bonded
+            .iter()
+            .map(|&(i, j)| Contact {
+                bond: BondState::Intact,
+                ..Contact::new(i, j)
+            })
+            .collect();
+        sim.rebuild_neighbors();
+        sim.dt = sim.timestep_estimate();
+        Ok(sim)
+    }
+
+    /// Current time step (s).
+    pub fn dt(&self) -> Real {
+        self.dt
+    }
+
+    pub fn time_s(&self) -> Real {
+        self.time_s
+    }
+
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// Number of bonds still intact.
+    pub fn intact_bonds(&self) -> usize {
+        self.contacts
+            .iter()
+            .filter(|c| c.bond == BondState::Intact)
+            .count()
+    }
+
+    /// The critical-step estimate `f · min_i sqrt(m_i / K_i)`, `K_i` the summed stiffness of
+    /// particle i's contacts (at least two), or the configured fixed step.
+    pub fn timestep_estimate(&self) -> Real {
+        if let Some(dt) = self.config.timestep_s {
+            return dt;
+        }
+        self.config.safety_factor * self.critical_timestep()
+    }
+
+    /// `min_i sqrt(m_i / K_i)` over translation and rotation (s).
+    pub fn critical_timestep(&self) -> Real {
+        let p = &self.particles;
+        let mut count = vec![0u32; p.len()];
+        for c in &self.contacts {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let gap = (p.pos[j] - p.pos[i]).norm() - p.radius[i] - p.radius[j];
+            if gap <= self.skin || c.bond == BondState::Intact {
+                count[i] += 1;
+                count[j] += 1;
+            }
+        }
+        let mut wall_k = vec![0.0; p.len()];
+        for wc in &self.wall_contacts {
+            let w = &self.walls[wc.wall as usize];
+            wall_k[wc.particle as usize] += w.kn.max(2.0 * w.ks);
+        }
+        let k_contact = self.law.kn.max(2.0 * self.law.ks);
+        let mut best = Real::INFINITY;
+        for i in 0..p.len() {
+            let k = k_contact * count[i].max(2) as Real + wall_k[i];
+            // Rotation: I/(ks r² c) = m/(2 ks c) for a disk, covered by using max(kn, 2 ks).
+            best = best.min((p.mass[i] / k).sqrt());
+        }
+        if best.is_finite() { best } else { 1.0 }
+    }
+
+    /// Re-estimates the time step from the current contacts (e.g. after radii change).
+    pub fn recompute_timestep(&mut self) {
+        self.dt = self.timestep_estimate();
+    }
+
+    /// Replaces the particles' radii (packing by radius expansion) and their masses.
+    pub fn set_radii(&mut self, radius: Vec<Real>) -> Result<()> {
+        if radius.len() != self.particles.len() {
+            return Err(Error::invalid(
+                "radius",
+                radius.len(),
+                "one radius per particle",
+            ));
+        }
+        let pos = std::mem::take(&mut self.particles.pos);
+        let vel = std::mem::take(&mut self.particles.vel);
+        let fixed = std::mem::take(&mut self.particles.fixed);
+        let mut fresh = Particles::new(pos, radius, self.material.density_kg_per_m3);
+        fresh.vel = vel;
+        fresh.fixed = fixed;
+        self.particles = fresh;
+        self.rebase_energy = true;
+        self.force_rebuild();
+        self.recompute_timestep();
+        Ok(())
+    }
+
+    /// Removes the particles where `keep` is false; their contacts go with them.
+    pub fn retain_particles(&mut self, keep: &[bool]) {
+        let mut new_index = vec![u32::MAX; keep.len()];
+        let mut next = 0u32;
+        for (k, &kept) in keep.iter().enumerate() {
+            if kept {
+                new_index[k] = next;
+                next += 1;
+            }
+        }
+        let p = &self.particles;
+        let pick = |v: &Vec<Real>| -> Vec<Real> {
+            v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect()
+        };
+        let pick2 = |v: &Vec<Vec2>| -> Vec<Vec2> {
+            v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect()
+        };
+        self.particles = Particles {
+            pos: pick2(&p.pos),
+            vel: pick2(&p.vel),
+            angle: pick(&p.angle),
+            spin: pick(&p.spin),
+            radius: pick(&p.radius),
+            mass: pick(&p.mass),
+            inertia: pick(&p.inertia),
+            fixed: p.fixed.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect(),
+        };
+        self.contacts = self
+            .contacts
+            .iter()
+            .filter(|c| keep[c.i as usize] && keep[c.j as usize])
+            .map(|c| Contact {
+                i: new_index[c.i as usize],
+                j: new_index[c.j as usize],
+                ..*c
+            })
+            .collect();
+        self.wall_contacts = self
+            .wall_contacts
+            .iter()
+            .filter(|c| keep[c.particle as usize])
+            .map(|c| WallContact {
+                particle: new_index[c.particle as usize],
+                ..*c
+            })
+            .collect();
+        self.force_rebuild();
+    }
+
+    /// Installs a contact bond at every particle pair in contact (overlap ≥ −`gap_tolerance`).
+    /// Returns the number of bonds installed.
+    pub fn bond_contacts(&mut self, gap_tolerance: Real) -> usize {
+        let p = &self.particles;
+        let mut n = 0;
+        for c in &mut self.contacts {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let gap = (p.pos[j] - p.pos[i]).norm() - p.radius[i] - p.radius[j];
+            if gap <= gap_tolerance && c.bond == BondState::Unbonded {
+                c.bond = BondState::Intact;
+                n += 1;
+            }
+        }
+        n
+    }
+
+    /// Removes all walls (e.g. the packing box once the specimen is made).
+    pub fn remove_walls(&mut self) {
+        self.walls.clear();
+        self.wall_contacts.clear();
+        self.wall_reference.clear();
+        self.force_rebuild();
+    }
+
+    /// Adds a wall; it takes part from the next step.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<usize> {
+        check_positive("wall.kn", wall.kn)?;
+        check_positive("wall.ks", wall.ks)?;
+        check_range("wall.friction", wall.friction, 0.0, 10.0, "0 to 10")?;
+        self.wall_reference.push(wall.a);
+        self.walls.push(wall);
+        self.force_rebuild();
+        Ok(self.walls.len() - 1)
+    }
+
+    /// Sets all velocities and spins to zero (used while packing).
+    pub fn freeze(&mut self) {
+        self.particles.vel.iter_mut().for_each(|v| *v = Vec2::zeros());
+        self.particles.spin.iter_mut().for_each(|w| *w = 0.0);
+    }
+
+    /// Number of touching neighbours (particles and walls) of every particle.
+    pub fn coordination(&self) -> Vec<u32> {
+        let p = &self.particles;
+        let mut count = vec![0u32; p.len()];
+        for c in &self.contacts {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm();
+            if overlap > 0.0 || c.bond == BondState::Intact {
+                count[i] += 1;
+                count[j] += 1;
+            }
+        }
+        for wc in &self.wall_contacts {
+            let k = wc.particle as usize;
+            let w = &self.walls[wc.wall as usize];
+            if w.distance(p.pos[k]) < p.radius[k] {
+                count[k] += 1;
+            }
+        }
+        count
+    }
+
+    /// Advances by whole steps until the clock reaches `t_end` to within half a step.
+    pub fn advance_to(&mut self, t_end: Real) -> Result<u64> {
+        let mut n = 0;
+        while self.time_s + 0.5 * self.dt < t_end {
+            self.step()?;
+            n += 1;
+        }
+        Ok(n)
+    }
+
+    /// Advances by `duration` seconds (rounded to whole steps).
+    pub fn advance(&mut self, duration: Real) -> Result<u64> {
+        check_range("duration", duration, 0.0, 1e9, "≥ 0 s")?;
+        self.advance_to(self.time_s + duration)
+    }
+
+    /// One explicit time step (see the module docs for the order).
+    pub fn step(&mut self) -> Result<()> {
+        if let Some(cause) = &self.diverged {
+            return Err(Error::Diverged {
+                step: self.step,
+                time_s: self.time_s,
+                cause: format!("an earlier step already diverged: {cause}"),
+            });
+        }
+        if 2.0 * self.max_particle_drift >= self.skin
+            || self.max_particle_drift + self.max_wall_drift >= self.skin
+        {
+            self.rebuild_neighbors();
+        }
+        let pool = self.pool();
+        let dt = self.dt;
+        let sums = pool.install(|| {
+            let contact_sums = self.compute_pair_forces(dt);
+            let wall_sums = self.compute_wall_forces(dt);
+            let particle_sums = self.integrate_particles(dt);
+            (contact_sums, wall_sums, particle_sums)
+        });
+        let (contact, wall, moved) = sums;
+        self.finish_walls(dt);
+        self.breaks.extend(contact.breaks);
+
+        self.driven_work += moved.driven_work;
+        let l = &mut self.ledger;
+        l.strain = contact.strain + wall.strain;
+        l.friction += contact.friction + wall.friction;
+        l.bond_break += contact.bond_break;
+        l.kinetic = moved.kinetic;
+        l.damping += moved.damping;
+        l.boundary_work = self.driven_work + self.walls.iter().map(|w| w.work).sum::<Real>();
+        if self.step == 0 || self.rebase_energy {
+            // Energy that entered without boundary work (initial state, changed radii).
+            l.initial = l.accounted() - l.boundary_work;
+            self.rebase_energy = false;
+        }
+        self.max_particle_drift = moved.max_drift;
+        self.time_s += dt;
+        self.step += 1;
+        self.check_divergence(&moved)
+    }
+
+    fn pool(&mut self) -> Arc<rayon::ThreadPool> {
+        if self.derived.pool.is_none() {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(self.config.threads)
+                .thread_name(|i| format!("rockcut-{i}"))
+                .build()
+                .expect("building a thread pool of 1–256 threads");
+            self.derived.pool = Some(Arc::new(pool));
+        }
+        Arc::clone(self.derived.pool.as_ref().expect("pool just built"))
+    }
+
+    /// Particle–particle contact forces, in parallel over fixed chunks of the contact list.
+    fn compute_pair_forces(&mut self, dt: Real) -> ContactSums {
+        let p = &self.particles;
+        let law = self.law;
+        let (step, time) = (self.step, self.time_s);
+        self.derived
+            .pair_forces
+            .resize(self.contacts.len(), PairForce::default());
+        let chunks: Vec<ContactSums> = self
+            .contacts
+            .par_chunks_mut(CHUNK)
+            .zip(self.derived.pair_forces.par_chunks_mut(CHUNK))
+            .map(|(contacts, out)| {
+                let mut sums = ContactSums::default();
+                for (c, f) in contacts.iter_mut().zip(out.iter_mut()) {
+                    let (i, j) = (c.i as usize, c.j as usize);
+                    let (ri, rj) = (p.radius[i], p.radius[j]);
+                    let kin = pair_kinematics(
+                        p.pos[i], p.pos[j], ri, rj, p.vel[i], p.vel[j], p.spin[i], p.spin[j],
+                    );
+                    let o = update_contact(&law, &mut c.shear_force, &mut c.bond, &kin, dt);
+                    *f = PairForce {
+                        on_j: kin.normal * o.normal_force + perp(kin.normal) * o.shear_force,
+                        moment_i: -ri * o.shear_force,
+                        moment_j: -rj * o.shear_force,
+                    };
+                    add_energies(&mut sums, &o);
+                    if let Some(mode) = o.broke {
+                        sums.breaks.push(BondBreak {
+                            step,
+                            time_s: time,
+                            position: p.pos[i] + kin.normal * (ri - 0.5 * kin.overlap),
+                            mode,
+                            i: c.i,
+                            j: c.j,
+                        });
+                    }
+                }
+                sums
+            })
+            .collect();
+        let mut total = ContactSums::default();
+        for c in chunks {
+            total.strain += c.strain;
+            total.friction += c.friction;
+            total.bond_break += c.bond_break;
+            total.breaks.extend(c.breaks);
+        }
+        total
+    }
+
+    /// Particle–wall contact forces (few: serial), and each wall's total force.
+    fn compute_wall_forces(&mut self, dt: Real) -> ContactSums {
+        let p = &self.particles;
+        let mut sums = ContactSums::default();
+        self.derived
+            .wall_forces
+            .resize(self.wall_contacts.len(), WallForce::default());
+        let mut wall_force = vec![Vec2::zeros(); self.walls.len()];
+        for (wc, out) in self
+            .wall_contacts
+            .iter_mut()
+            .zip(self.derived.wall_forces.iter_mut())
+        {
+            let k = wc.particle as usize;
+            let wall = &self.walls[wc.wall as usize];
+            let r = p.radius[k];
+            let kin = wall.kinematics(p.pos[k], r, p.vel[k], p.spin[k]);
+            let o = update_wall_contact(wall, &mut wc.shear_force, &kin, dt);
+            let f = kin.normal * o.normal_force + perp(kin.normal) * o.shear_force;
+            *out = WallForce {
+                on_particle: f,
+                moment: -r * o.shear_force,
+            };
+            wall_force[wc.wall as usize] -= f;
+            add_energies(&mut sums, &o);
+        }
+        for (w, f) in self.walls.iter_mut().zip(wall_force) {
+            w.record_force(f);
+        }
+        sums
+    }
+
+    /// Sums each particle's forces, applies local damping, kicks and drifts.
+    fn integrate_particles(&mut self, dt: Real) -> ParticleSums {
+        let alpha = self.config.damping;
+        let pair_forces = &self.derived.pair_forces;
+        let wall_forces = &self.derived.wall_forces;
+        let incidence = &self.derived.incidence;
+        let wall_incidence = &self.derived.wall_incidence;
+        let p = &mut self.particles;
+        let (mass, inertia, fixed) = (&p.mass, &p.inertia, &p.fixed);
+        let reference = &self.reference_pos;
+        let chunks: Vec<ParticleSums> = p
+            .pos
+            .par_chunks_mut(CHUNK)
+            .zip(p.vel.par_chunks_mut(CHUNK))
+            .zip(p.angle.par_chunks_mut(CHUNK))
+            .zip(p.spin.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(chunk, (((pos, vel), angle), spin))| {
+                let mut sums = ParticleSums::default();
+                let base = chunk * CHUNK;
+                for k in 0..pos.len() {
+                    let id = base + k;
+                    let mut f = Vec2::zeros();
+                    let mut m = 0.0;
+                    for &e in incidence.of(id) {
+                        let pf = &pair_forces[(e >> 1) as usize];
+                        if e & 1 == 1 {
+                            f += pf.on_j;
+                            m += pf.moment_j;
+                        } else {
+                            f -= pf.on_j;
+                            m += pf.moment_i;
+                        }
+                    }
+                    for &e in wall_incidence.of(id) {
+                        let wf = &wall_forces[(e >> 1) as usize];
+                        f += wf.on_particle;
+                        m += wf.moment;
+                    }
+                    let v_old = vel[k];
+                    let w_old = spin[k];
+                    if fixed[id] {
+                        sums.driven_work -= (f.dot(&v_old) + m * w_old) * dt;
+                        sums.kinetic +=
+                            0.5 * (mass[id] * v_old.norm_squared() + inertia[id] * w_old * w_old);
+                        pos[k] += v_old * dt;
+                        angle[k] += w_old * dt;
+                        sums.max_speed = sums.max_speed.max(v_old.norm());
+                        sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm());
+                        continue;
+                    }
+                    let fd = Vec2::new(
+                        -alpha * f.x.abs() * sign(v_old.x),
+                        -alpha * f.y.abs() * sign(v_old.y),
+                    );
+                    let md = -alpha * m.abs() * sign(w_old);
+                    let v_new = v_old + (f + fd) * (dt / mass[id]);
+                    let w_new = w_old + (m + md) * (dt / inertia[id]);
+                    let v_mid = 0.5 * (v_old + v_new);
+                    let w_mid = 0.5 * (w_old + w_new);
+                    sums.damping -= (fd.dot(&v_mid) + md * w_mid) * dt;
+                    sums.kinetic +=
+                        0.5 * (mass[id] * v_mid.norm_squared() + inertia[id] * w_mid * w_mid);
+                    vel[k] = v_new;
+                    spin[k] = w_new;
+                    pos[k] += v_new * dt;
+                    angle[k] += w_new * dt;
+                    let speed = v_new.norm();
+                    sums.non_finite |= !(speed.is_finite() && w_new.is_finite());
+                    sums.max_speed = sums.max_speed.max(speed);
+                    sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm());
+                }
+                sums
+            })
+            .collect();
+        let mut total = ParticleSums::default();
+        for c in chunks {
+            total.kinetic += c.kinetic;
+            total.damping += c.damping;
+            total.max_speed = total.max_speed.max(c.max_speed);
+            total.max_drift = total.max_drift.max(c.max_drift);
+            total.non_finite |= c.non_finite;
+            total.driven_work += c.driven_work;
+        }
+        total
+    }
+
+    /// Moves the walls by their velocities and tracks how far they went since the last rebuild.
+    fn finish_walls(&mut self, dt: Real) {
+        let mut drift: Real = 0.0;
+        for (w, r) in self.walls.iter_mut().zip(&self.wall_reference) {
+            w.advance(dt);
+            drift = drift.max((w.a - r).norm());
+        }
+        self.max_wall_drift = drift;
+    }
+
+    fn check_divergence(&mut self, moved: &ParticleSums) -> Result<()> {
+        let l = &self.ledger;
+        let r_min = self.particles.radius.iter().cloned().fold(Real::INFINITY, Real::min);
+        let energy_scale = l.initial.abs()
+            + self.driven_work.abs()
+            + self.walls.iter().map(|w| w.work.abs()).sum::<Real>();
+        let symptom = if moved.non_finite || !l.kinetic.is_finite() || !l.strain.is_finite() {
+            Some("non-finite velocity or energy (NaN/inf)".to_string())
+        } else if moved.max_speed * self.dt > 0.5 * r_min {
+            Some(format!(
+                "a particle moved {:.3e} m in one step, more than half the smallest radius",
+                moved.max_speed * self.dt
+            ))
+        } else if l.kinetic > 10.0 * energy_scale && l.kinetic > 1e-9 {
+            Some(format!(
+                "kinetic energy {:.3e} J/m exceeds ten times the energy put in ({:.3e} J/m)",
+                l.kinetic, energy_scale
+            ))
+        } else {
+            None
+        };
+        match symptom {
+            None => Ok(()),
+            Some(symptom) => {
+                let cause = format!(
+                    "{symptom}; time step {:.3e} s vs critical step {:.3e} s. Likely cause: a \
+                     time step above the critical step (lower safety_factor or timestep_s), or \
+                     stiffness, density or initial overlaps out of proportion",
+                    self.dt,
+                    self.critical_timestep()
+                );
+                self.diverged = Some(cause.clone());
+                Err(Error::Diverged {
+                    step: self.step - 1,
+                    time_s: self.time_s - self.dt,
+                    cause,
+                })
+            }
+        }
+    }
+
+    /// Rebuilds the candidate lists now, without stepping.
+    pub fn refresh_contacts(&mut self) {
+        self.rebuild_neighbors();
+    }
+
+    /// Rebuilds the candidate lists on the next step, whatever has moved.
+    fn force_rebuild(&mut self) {
+        self.max_particle_drift = Real::INFINITY;
+    }
+
+    /// New candidate pairs within the skin; existing contacts keep their shear force and bond,
+    /// and intact bonds are kept even if their particles drifted apart.
+    fn rebuild_neighbors(&mut self) {
+        let p = &self.particles;
+        let pairs = candidate_pairs(&p.pos, &p.radius, self.skin);
+        let fresh = carry_state(&self.contacts, &pairs);
+        let keep_old: Vec<Contact> = self
+            .contacts
+            .iter()
+            .filter(|c| c.bond == BondState::Intact)
+            .copied()
+            .collect();
+        self.contacts = merge_pairs(&keep_old, fresh.into_iter());
+
+        let wall_pairs = candidate_wall_pairs(&p.pos, &p.radius, &self.walls, self.skin);
+        let old = std::mem::take(&mut self.wall_contacts);
+        let mut k = 0;
+        self.wall_contacts = wall_pairs
+            .into_iter()
+            .map(|(particle, wall)| {
+                while k < old.len() && (old[k].particle, old[k].wall) < (particle, wall) {
+                    k += 1;
+                }
+                let shear_force = match old.get(k) {
+                    Some(o) if (o.particle, o.wall) == (particle, wall) => o.shear_force,
+                    _ => 0.0,
+                };
+                WallContact {
+                    particle,
+                    wall,
+                    shear_force,
+                }
+            })
+            .collect();
+        self.reference_pos = p.pos.clone();
+        self.wall_reference = self.walls.iter().map(|w| w.a).collect();
+        self.max_particle_drift = 0.0;
+        self.max_wall_drift = 0.0;
+        self.rebuild_incidence();
+    }
+
+    fn rebuild_incidence(&mut self) {
+        let n = self.particles.len();
+        self.derived.incidence =
+            Incidence::build(n, self.contacts.iter().map(|c| (c.i, Some(c.j))));
+        self.derived.wall_incidence =
+            Incidence::build(n, self.wall_contacts.iter().map(|c| (c.particle, None)));
+    }
+
+    /// The whole state as a versioned, pointer-free byte blob.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = STATE_MAGIC.to_vec();
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        out.extend(bincode::serialize(self).expect("the simulation state always serializes"));
+        out
+    }
+
+    /// Restores a simulation from [`Simulation::to_bytes`]; `threads` sets the new pool size
+    /// (results do not depend on it).
+    pub fn from_bytes(bytes: &[u8], threads: usize) -> Result<Simulation> {
+        let bad = |detail: &str| Error::Parse {
+            what: "simulation state".into(),
+            detail: detail.to_string(),
+        };
+        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
+            return Err(bad("not a rockcut simulation state (bad magic bytes)"));
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != STATE_VERSION {
+            return Err(bad(&format!(
+                "state format version {version}, this build reads version {STATE_VERSION}"
+            )));
+        }
+        let mut sim: Simulation =
+            bincode::deserialize(&bytes[12..]).map_err(|e| bad(&e.to_string()))?;
+        sim.config.threads = threads;
+        sim.config.validate()?;
+        let n = sim.particles.len();
+        let lengths_ok = [
+            sim.particles.vel.len(),
+            sim.particles.angle.len(),
+            sim.particles.spin.len(),
+            sim.particles.radius.len(),
+            sim.particles.mass.len(),
+            sim.particles.inertia.len(),
+            sim.particles.fixed.len(),
+            sim.reference_pos.len(),
+        ]
+        .iter()
+        .all(|&l| l == n);
+        let indices_ok = sim
+            .contacts
+            .iter()
+            .all(|c| (c.i as usize) < n && (c.j as usize) < n)
+            && sim.wall_contacts.iter().all(|c| {
+                (c.particle as usize) < n && (c.wall as usize) < sim.walls.len()
+            })
+            && sim.wall_reference.len() == sim.walls.len();
+        if !lengths_ok || !indices_ok {
+            return Err(bad("inconsistent array lengths or indices"));
+        }
+        sim.rebuild_incidence();
+        Ok(sim)
+    }
+}
+
+/// Contacts for the sorted `pairs`, with the state of `old` (sorted) where a pair was there before.
+fn carry_state(old: &[Contact], pairs: &[(u32, u32)]) -> Vec<Contact> {
+    let mut k = 0;
+    pairs
+        .iter()
+        .map(|&(i, j)| {
+            while k < old.len() && (old[k].i, old[k].j) < (i, j) {
+                k += 1;
+            }
+            match old.get(k) {
+                Some(c) if (c.i, c.j) == (i, j) => *c,
+                _ => Contact::new(i, j),
+            }
+        })
+        .collect()
+}
+
+/// Merges `extra` (sorted by pair) into `base` (sorted by pair), keeping `base`'s state where a
+/// pair is in both.
+fn merge_pairs(base: &[Contact], extra: impl Iterator<Item = Contact>) -> Vec<Contact> {
+    let mut out = Vec::with_capacity(base.len());
+    let mut b = base.iter().peekable();
+    for e in extra {
+        while let Some(&&c) = b.peek() {
+            if (c.i, c.j) < (e.i, e.j) {
+                out.push(c);
+                b.next();
+            } else {
+                break;
+            }
+        }
+        match b.peek() {
+            Some(&&c) if (c.i, c.j) == (e.i, e.j) => {
+                out.push(c);
+                b.next();
+            }
+            _ => out.push(e),
+        }
+    }
+    out.extend(b.copied());
+    out
+}
+
+fn add_energies(sums: &mut ContactSums, o: &ContactOutcome) {
+    sums.strain += o.strain_energy;
+    sums.friction += o.friction_loss;
+    sums.bond_break += o.break_loss;
+}
+
+/// sign(x) with sign(0) = 0, as PFC's damping uses it.
+#[inline]
+fn sign(x: Real) -> Real {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}

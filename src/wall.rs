@@ -1,0 +1,122 @@
+//! Rigid walls: straight segments with prescribed velocity whose contact force is measured.
+//! Platens, box sides and the indenter's faces are all walls.
+
+use crate::contact::{ContactOutcome, PairKinematics};
+use crate::math::{Real, Vec2, perp};
+use serde::{Deserialize, Serialize};
+
+/// A rigid segment from `a` to `b` (m) that moves with `velocity` (m/s), set by the scene
+/// between steps. Both sides and the rounded ends push particles away.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    pub name: String,
+    pub a: Vec2,
+    pub b: Vec2,
+    pub velocity: Vec2,
+    /// Normal contact stiffness against particles (N/m per m depth).
+    pub kn: Real,
+    /// Shear contact stiffness against particles (N/m per m depth).
+    pub ks: Real,
+    pub friction: Real,
+    /// Force the particles exert on the wall at the last step (N per m depth).
+    pub force: Vec2,
+    /// Work done by the wall on the particles so far (J per m depth).
+    pub work: Real,
+    /// Displacement in the last step (m), for the trapezoidal work increment.
+    pub(crate) last_displacement: Vec2,
+    /// Force at the previous step, for the trapezoidal work increment.
+    pub(crate) previous_force: Vec2,
+}
+
+impl Wall {
+    /// A fixed wall with the given stiffness and friction.
+    pub fn new(name: &str, a: Vec2, b: Vec2, kn: Real, ks: Real, friction: Real) -> Self {
+        Wall {
+            name: name.to_string(),
+            a,
+            b,
+            velocity: Vec2::zeros(),
+            kn,
+            ks,
+            friction,
+            force: Vec2::zeros(),
+            work: 0.0,
+            last_displacement: Vec2::zeros(),
+            previous_force: Vec2::zeros(),
+        }
+    }
+
+    /// Closest point of the segment to `p`.
+    #[inline]
+    pub fn closest_point(&self, p: Vec2) -> Vec2 {
+        let ab = self.b - self.a;
+        let len2 = ab.norm_squared();
+        let s = if len2 > 0.0 {
+            ((p - self.a).dot(&ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        self.a + ab * s
+    }
+
+    /// Distance from `p` to the segment.
+    pub fn distance(&self, p: Vec2) -> Real {
+        (p - self.closest_point(p)).norm()
+    }
+
+    /// Contact geometry with a disk: normal from the wall to the disk centre.
+    #[inline]
+    pub fn kinematics(&self, p: Vec2, r: Real, v: Vec2, w: Real) -> PairKinematics {
+        let d = p - self.closest_point(p);
+        let dist = d.norm();
+        let normal = if dist > 0.0 { d / dist } else { Vec2::y() };
+        PairKinematics {
+            normal,
+            overlap: r - dist,
+            tangential_velocity: (v - self.velocity).dot(&perp(normal)) - w * r,
+        }
+    }
+
+    /// Translates the wall by its velocity over `dt`.
+    pub(crate) fn advance(&mut self, dt: Real) {
+        let d = self.velocity * dt;
+        self.a += d;
+        self.b += d;
+        self.last_displacement = d;
+    }
+
+    /// Books the work of the step just computed (trapezoid of the force over the last move).
+    pub(crate) fn record_force(&mut self, force_on_wall: Vec2) {
+        let mean = 0.5 * (self.previous_force + force_on_wall);
+        // The particles push the wall with `force_on_wall`; the wall does the opposite work on them.
+        self.work -= mean.dot(&self.last_displacement);
+        self.previous_force = force_on_wall;
+        self.force = force_on_wall;
+    }
+}
+
+/// Persistent state of a particle–wall pair that is, or may soon be, in contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallContact {
+    pub particle: u32,
+    pub wall: u32,
+    pub shear_force: Real,
+}
+
+/// The unbonded linear + slip law of a particle against a wall.
+pub fn update_wall_contact(
+    wall: &Wall,
+    shear_force: &mut Real,
+    kin: &PairKinematics,
+    dt: Real,
+) -> ContactOutcome {
+    let law = crate::contact::ContactLaw {
+        kn: wall.kn,
+        ks: wall.ks,
+        tensile_strength: 0.0,
+        shear_strength: 0.0,
+        friction: wall.friction,
+    };
+    let mut bond = crate::contact::BondState::Unbonded;
+    crate::contact::update_contact(&law, shear_force, &mut bond, kin, dt)
+}
