@@ -44,6 +44,9 @@ pub struct Contact {
     /// Shear force along the tangent `perp(n)`, `n` pointing from i to j (N per m depth).
     pub shear_force: Real,
     pub bond: BondState,
+    /// Overlap at which the normal force is zero (m): the overlap the pair had when its bond was
+    /// installed, so bonds start stress-free; zero for pairs never bonded.
+    pub rest_overlap: Real,
 }
 
 impl Contact {
@@ -53,6 +56,7 @@ impl Contact {
             j,
             shear_force: 0.0,
             bond: BondState::Unbonded,
+            rest_overlap: 0.0,
         }
     }
 }

@@ -15,6 +15,7 @@ pub mod math;
 pub mod neighbor;
 pub mod output;
 pub mod particles;
+pub mod scene;
 pub mod sim;
 pub mod specimen;
 pub mod wall;

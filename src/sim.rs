@@ -258,6 +258,7 @@ impl Simulation {
             .iter()
             .map(|&(i, j)| Contact {
                 bond: BondState::Intact,
+                rest_overlap: sim.overlap(i as usize, j as usize).max(0.0),
                 ..Contact::new(i, j)
             })
             .collect();
@@ -403,16 +404,26 @@ impl Simulation {
         self.force_rebuild();
     }
 
-    /// Installs a contact bond at every particle pair in contact (overlap ≥ −`gap_tolerance`).
-    /// Returns the number of bonds installed.
-    pub fn bond_contacts(&mut self, gap_tolerance: Real) -> usize {
+    /// Overlap of particles i and j from their positions and radii (m); negative is a gap.
+    pub fn overlap(&self, i: usize, j: usize) -> Real {
         let p = &self.particles;
+        p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm()
+    }
+
+    /// Installs a stress-free contact bond at every unbonded particle pair in contact
+    /// (overlap > 0). Returns the number of bonds installed.
+    pub fn bond_contacts(&mut self) -> usize {
         let mut n = 0;
-        for c in &mut self.contacts {
-            let (i, j) = (c.i as usize, c.j as usize);
-            let gap = (p.pos[j] - p.pos[i]).norm() - p.radius[i] - p.radius[j];
-            if gap <= gap_tolerance && c.bond == BondState::Unbonded {
-                c.bond = BondState::Intact;
+        for k in 0..self.contacts.len() {
+            let c = self.contacts[k];
+            let overlap = self.overlap(c.i as usize, c.j as usize);
+            if overlap > 0.0 && c.bond == BondState::Unbonded {
+                self.contacts[k] = Contact {
+                    bond: BondState::Intact,
+                    rest_overlap: overlap,
+                    shear_force: 0.0,
+                    ..c
+                };
                 n += 1;
             }
         }
@@ -450,7 +461,7 @@ impl Simulation {
         let mut count = vec![0u32; p.len()];
         for c in &self.contacts {
             let (i, j) = (c.i as usize, c.j as usize);
-            let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm();
+            let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm() - c.rest_overlap;
             if overlap > 0.0 || c.bond == BondState::Intact {
                 count[i] += 1;
                 count[j] += 1;
@@ -556,9 +567,10 @@ impl Simulation {
                 for (c, f) in contacts.iter_mut().zip(out.iter_mut()) {
                     let (i, j) = (c.i as usize, c.j as usize);
                     let (ri, rj) = (p.radius[i], p.radius[j]);
-                    let kin = pair_kinematics(
+                    let mut kin = pair_kinematics(
                         p.pos[i], p.pos[j], ri, rj, p.vel[i], p.vel[j], p.spin[i], p.spin[j],
                     );
+                    kin.overlap -= c.rest_overlap;
                     let o = update_contact(&law, &mut c.shear_force, &mut c.bond, &kin, dt);
                     *f = PairForce {
                         on_j: kin.normal * o.normal_force + perp(kin.normal) * o.shear_force,

@@ -64,8 +64,6 @@ impl Shape {
 pub struct GenerationParams {
     pub shape: Shape,
     pub seed: u64,
-    /// Isotropic stress the packing is brought to before bonding (Pa); PFC practice ~0.1 MPa.
-    pub isotropic_stress_pa: Real,
     pub threads: usize,
 }
 
@@ -74,7 +72,6 @@ impl GenerationParams {
         GenerationParams {
             shape,
             seed,
-            isotropic_stress_pa: 0.1e6,
             threads: 1,
         }
     }
@@ -101,7 +98,6 @@ impl Specimen {
     pub fn generate(material: &Material, params: &GenerationParams) -> Result<Specimen> {
         material.validate()?;
         params.shape.validate(material)?;
-        check_positive("isotropic_stress_pa", params.isotropic_stress_pa)?;
         let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
         let (lo, hi) = params.shape.packing_box();
         let box_area = (hi.x - lo.x) * (hi.y - lo.y);
@@ -128,15 +124,8 @@ impl Specimen {
         ];
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
-        grow_to_isotropic_stress(
-            &mut sim,
-            &radii,
-            START_SCALE,
-            params.isotropic_stress_pa,
-            lo,
-            hi,
-        )?;
-        eliminate_floaters(&mut sim)?;
+        grow_to_porosity(&mut sim, &radii, START_SCALE)?;
+        eliminate_floaters(&mut sim, 3)?;
 
         if let Shape::Disk { diameter_m } = params.shape {
             let r_disk = 0.5 * diameter_m;
@@ -149,9 +138,11 @@ impl Specimen {
                 .collect();
             sim.remove_walls();
             sim.retain_particles(&keep);
-            eliminate_floaters(&mut sim)?;
+            sim.refresh_contacts();
+            // On the cut surface, loose particles (fewer than 2 contacts) go; no cycling.
+            eliminate_floaters(&mut sim, 2)?;
         }
-        sim.bond_contacts(0.0);
+        sim.bond_contacts();
         let bonds = sim
             .contacts()
             .iter()
@@ -348,47 +339,9 @@ fn run_steps(sim: &mut Simulation, n: usize) -> Result<()> {
     Ok(())
 }
 
-/// Mean of the horizontal and vertical wall stresses of the packing box (Pa).
-fn box_stress(sim: &Simulation, lo: Vec2, hi: Vec2) -> Real {
-    let (w, h) = (hi.x - lo.x, hi.y - lo.y);
-    let f = |name: &str| {
-        sim.walls
-            .iter()
-            .find(|wall| wall.name == name)
-            .map_or(0.0, |wall| wall.force.norm())
-    };
-    let sxx = 0.5 * (f("left") + f("right")) / (h * crate::math::DEPTH_M);
-    let syy = 0.5 * (f("top") + f("bottom")) / (w * crate::math::DEPTH_M);
-    0.5 * (sxx + syy)
-}
-
-/// Mean overlap of touching particle pairs, and the mean diameter (m).
-fn mean_overlap(sim: &Simulation) -> (Real, Real) {
-    let p = &sim.particles;
-    let (mut sum, mut n) = (0.0, 0usize);
-    for c in sim.contacts() {
-        let (i, j) = (c.i as usize, c.j as usize);
-        let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm();
-        if overlap > 0.0 {
-            sum += overlap;
-            n += 1;
-        }
-    }
-    let diameter = 2.0 * p.radius.iter().sum::<Real>() / p.len().max(1) as Real;
-    (sum / n.max(1) as Real, diameter)
-}
-
-/// Grows the radii in stages to the target porosity (a jammed, highly stressed packing), then
-/// shrinks them together until the box stress settles within 20 % of `target`. The stress of a
-/// jammed packing scales with the mean overlap, which sets each correction.
-fn grow_to_isotropic_stress(
-    sim: &mut Simulation,
-    full_radii: &[Real],
-    start_scale: Real,
-    target: Real,
-    lo: Vec2,
-    hi: Vec2,
-) -> Result<()> {
+/// Grows the radii in stages from `start_scale` to full size (the target porosity) with the
+/// particles at rest after each stage, then relaxes the jammed packing to rest.
+fn grow_to_porosity(sim: &mut Simulation, full_radii: &[Real], start_scale: Real) -> Result<()> {
     const STAGES: usize = 10;
     for stage in 1..=STAGES {
         let s = start_scale + (1.0 - start_scale) * stage as Real / STAGES as Real;
@@ -396,76 +349,34 @@ fn grow_to_isotropic_stress(
         sim.freeze();
         run_steps(sim, 200)?;
     }
-    const MAX_ROUNDS: usize = 300;
-    for _ in 0..MAX_ROUNDS {
-        run_steps(sim, 80)?;
-        let mut stress = 0.0;
-        for _ in 0..20 {
-            sim.step()?;
-            stress += box_stress(sim, lo, hi) / 20.0;
-        }
-        if (stress - target).abs() < 0.2 * target {
-            return Ok(());
-        }
-        let (overlap, diameter) = mean_overlap(sim);
-        let factor = if stress > 0.0 {
-            1.0 + 0.5 * (overlap / diameter) * (target / stress - 1.0)
-        } else {
-            1.0 + 1e-3
-        };
-        let factor = factor.clamp(1.0 - 5e-3, 1.0 + 1e-3);
-        let radii = sim.particles.radius.iter().map(|r| r * factor).collect();
-        sim.set_radii(radii)?;
-        sim.freeze();
-    }
-    Err(Error::NoResult(format!(
-        "specimen packing did not settle at the isotropic stress {target:.3e} Pa within {MAX_ROUNDS} rounds"
-    )))
+    quench(sim)
 }
 
-/// Floater elimination: a particle with fewer than three contacts is grown until it touches
-/// its third-nearest neighbour (or wall) if that takes at most 10 % of its radius, and removed
-/// otherwise. Nothing is cycled: at the packing's tiny isotropic stress any relaxation would
-/// unjam it.
-fn eliminate_floaters(sim: &mut Simulation) -> Result<()> {
-    for _ in 0..10 {
-        let count = sim.coordination();
-        if count.iter().all(|&c| c >= 3) {
+/// Quasi-static relaxation: short runs from rest until the packing is at rest, so that contacts
+/// are those of an equilibrium and not of a passing vibration.
+fn quench(sim: &mut Simulation) -> Result<()> {
+    for _ in 0..200 {
+        sim.freeze();
+        run_steps(sim, 10)?;
+        if sim.ledger.kinetic <= 1e-6 * sim.ledger.strain {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// Removes particles with fewer than `min_contacts` contacts until none is left. The packing
+/// is jammed at the target porosity, so few go.
+fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) -> Result<()> {
+    for _ in 0..20 {
+        let keep: Vec<bool> = sim.coordination().iter().map(|&c| c >= min_contacts).collect();
+        if keep.iter().all(|&k| k) {
             return Ok(());
         }
-        let p = &sim.particles;
-        let mut gaps: Vec<Vec<Real>> = vec![Vec::new(); p.len()];
-        for c in sim.contacts() {
-            let (i, j) = (c.i as usize, c.j as usize);
-            if count[i] < 3 || count[j] < 3 {
-                let gap = (p.pos[j] - p.pos[i]).norm() - p.radius[i] - p.radius[j];
-                gaps[i].push(gap);
-                gaps[j].push(gap);
-            }
-        }
-        for (k, g) in gaps.iter_mut().enumerate() {
-            if count[k] < 3 {
-                g.extend(sim.walls.iter().map(|w| w.distance(p.pos[k]) - p.radius[k]));
-                g.sort_by(|a, b| a.total_cmp(b));
-            }
-        }
-        let mut radius = p.radius.clone();
-        let mut keep = vec![true; p.len()];
-        for k in 0..p.len() {
-            if count[k] >= 3 {
-                continue;
-            }
-            match gaps[k].get(2) {
-                Some(&g3) if g3 <= 0.1 * radius[k] => radius[k] += g3.max(0.0) * (1.0 + 1e-9) + 1e-12,
-                _ => keep[k] = false,
-            }
-        }
-        sim.set_radii(radius)?;
         sim.retain_particles(&keep);
-        // Contact lists must see the new radii before counting again.
         sim.refresh_contacts();
     }
     Err(Error::NoResult(
-        "floater elimination did not converge in 10 rounds".into(),
+        "floater elimination did not converge in 20 rounds".into(),
     ))
 }

@@ -78,6 +78,8 @@ mod tests {
         let err = write_csv(&path, &["a_m", "b_m"], [vec![1.0]]).unwrap_err();
         assert!(err.to_string().contains("row 0"), "{err}");
         assert!(write_csv(&path, &["a,b"], [vec![1.0]]).is_err());
-        std::fs::remove_dir_all(&dir).unwrap();
+        if std::env::var_os("ROCKCUT_KEEP_TEST_OUTPUT").is_none() {
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
     }
 }

@@ -976,6 +976,12 @@ mod tests {
         plot_curves(&dir.0.join("none.png"), "t", "x", "y", &[]).unwrap();
         plot_curves(&dir.0.join("none.svg"), "t", "x", "y", &[]).unwrap();
         assert!(plot_curves(&dir.0.join("c.pdf"), "t", "x", "y", &series).is_err());
+        for name in ["c.png", "c.svg"] {
+            let path = Path::new("/nonexistent-rockcut-dir").join(name);
+            let err = plot_curves(&path, "t", "x", "y", &series).unwrap_err();
+            assert!(err.to_string().contains("nonexistent-rockcut-dir"), "{err}");
+            assert!(render_specimen(&path, &tiny_sim(), None).is_err());
+        }
     }
 
     #[test]

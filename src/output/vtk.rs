@@ -317,7 +317,9 @@ mod tests {
         assert_eq!(attr(&text, "NumberOfLines"), 0);
         assert_eq!(array(&text, "mode", 0), ["1"]);
         assert_eq!(array(&text, "time_s", 0), ["0.00000015"]);
-        std::fs::remove_dir_all(&dir).unwrap();
+        if std::env::var_os("ROCKCUT_KEEP_TEST_OUTPUT").is_none() {
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
     }
 
     #[test]

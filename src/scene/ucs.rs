@@ -1,0 +1,206 @@
+//! Uniaxial compression (UCS): a rectangular specimen between two frictionless platens that
+//! close at constant speed. Gives σc (peak), E and ν (tangent at 50 % of peak), the curve, and
+//! the energy-balance fracture toughness.
+
+use super::toughness::{EnergySample, Toughness, fracture_toughness};
+use super::{add_platens, failing, drive_platens, platen_force, platen_gap, slope};
+use crate::energy::EnergyLedger;
+use crate::error::{Error, Result, check_range};
+use crate::material::Material;
+use crate::math::{DEPTH_M, Real};
+use crate::sim::{SimConfig, Simulation};
+use crate::specimen::{Shape, Specimen};
+use serde::{Deserialize, Serialize};
+
+/// How the test is run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UcsParams {
+    /// Speed of each platen (m/s); the strain rate is `2 v / height`.
+    pub platen_speed_m_per_s: Real,
+    /// Steps over which the platen speed ramps up from zero.
+    pub ramp_steps: u64,
+    /// The run stops once the stress has fallen below this fraction of the peak.
+    pub stop_fraction_of_peak: Real,
+    /// The run fails if no peak is found before this axial strain.
+    pub max_axial_strain: Real,
+    /// A curve point every this many steps (forces averaged over them).
+    pub record_every_steps: u64,
+    pub sim: SimConfig,
+}
+
+impl Default for UcsParams {
+    fn default() -> Self {
+        UcsParams {
+            platen_speed_m_per_s: 0.05,
+            ramp_steps: 1000,
+            stop_fraction_of_peak: 0.7,
+            max_axial_strain: 0.03,
+            record_every_steps: 50,
+            sim: SimConfig::default(),
+        }
+    }
+}
+
+impl UcsParams {
+    pub fn validate(&self) -> Result<()> {
+        check_range(
+            "platen_speed_m_per_s",
+            self.platen_speed_m_per_s,
+            1e-6,
+            10.0,
+            "1e-6 to 10 m/s",
+        )?;
+        check_range(
+            "stop_fraction_of_peak",
+            self.stop_fraction_of_peak,
+            0.05,
+            0.99,
+            "0.05 to 0.99",
+        )?;
+        check_range(
+            "max_axial_strain",
+            self.max_axial_strain,
+            1e-4,
+            0.5,
+            "1e-4 to 0.5",
+        )?;
+        if self.record_every_steps == 0 {
+            return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
+        }
+        self.sim.validate()
+    }
+}
+
+/// One point of the stress–strain curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UcsPoint {
+    pub axial_strain: Real,
+    /// Compression positive (Pa).
+    pub axial_stress_pa: Real,
+    /// Extension positive.
+    pub lateral_strain: Real,
+    pub broken_bonds: usize,
+}
+
+/// What a UCS run measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UcsResult {
+    /// Peak axial stress σc (Pa).
+    pub peak_stress_pa: Real,
+    pub peak_strain: Real,
+    /// Tangent Young's modulus at 50 % of peak (fit over 40–60 %), Pa.
+    pub youngs_modulus_pa: Real,
+    /// Tangent Poisson's ratio over the same range.
+    pub poisson_ratio: Real,
+    pub broken_tension: usize,
+    pub broken_shear: usize,
+    pub toughness: Option<Toughness>,
+    pub energy: EnergyLedger,
+    /// |balance error| / energy put in, at the end of the run.
+    pub energy_balance_error: Real,
+    pub particles: usize,
+    pub steps: u64,
+    pub timestep_s: Real,
+    pub curve: Vec<UcsPoint>,
+}
+
+/// Runs the test on a rectangular specimen. `on_point` sees every curve point as it is made
+/// (for progress display).
+pub fn run_ucs(
+    material: &Material,
+    specimen: &Specimen,
+    params: &UcsParams,
+    on_point: &mut dyn FnMut(&UcsPoint),
+) -> Result<(UcsResult, Simulation)> {
+    params.validate()?;
+    let Shape::Rectangle { width_m, .. } = specimen.shape else {
+        return Err(Error::invalid(
+            "specimen.shape",
+            "disk",
+            "a rectangular specimen for UCS",
+        ));
+    };
+    let mut sim = specimen.simulation(material, vec![], params.sim.clone())?;
+    let platens = add_platens(&mut sim, material, 0.5 * width_m)?;
+    sim.refresh_contacts();
+    sim.recompute_timestep();
+
+    // Side bands whose mean x gives the lateral strain.
+    let p = &sim.particles;
+    let band = 2.0 * material.radius_max_m;
+    let x_min = p.pos.iter().map(|c| c.x).fold(Real::INFINITY, Real::min);
+    let x_max = p.pos.iter().map(|c| c.x).fold(Real::NEG_INFINITY, Real::max);
+    let left: Vec<usize> = (0..p.len()).filter(|&k| p.pos[k].x < x_min + band).collect();
+    let right: Vec<usize> = (0..p.len()).filter(|&k| p.pos[k].x > x_max - band).collect();
+    let mean_x = |sim: &Simulation, ids: &[usize]| {
+        ids.iter().map(|&k| sim.particles.pos[k].x).sum::<Real>() / ids.len() as Real
+    };
+    let width0 = mean_x(&sim, &right) - mean_x(&sim, &left);
+    let gap0 = platen_gap(&sim, platens);
+
+    let mut curve = Vec::new();
+    let mut energy = Vec::new();
+    let (mut peak, mut peak_index) = (0.0, 0);
+    loop {
+        let mut force = 0.0;
+        for _ in 0..params.record_every_steps {
+            drive_platens(&mut sim, platens, params.platen_speed_m_per_s, params.ramp_steps);
+            sim.step()?;
+            force += platen_force(&sim, platens);
+        }
+        let point = UcsPoint {
+            axial_strain: (gap0 - platen_gap(&sim, platens)) / gap0,
+            axial_stress_pa: force / params.record_every_steps as Real / (width_m * DEPTH_M),
+            lateral_strain: (mean_x(&sim, &right) - mean_x(&sim, &left) - width0) / width0,
+            broken_bonds: sim.breaks.len(),
+        };
+        on_point(&point);
+        energy.push(EnergySample::of(&sim));
+        curve.push(point);
+        if point.axial_stress_pa > peak {
+            peak = point.axial_stress_pa;
+            peak_index = curve.len() - 1;
+        }
+        if failing(&sim, peak, point.axial_stress_pa, params.stop_fraction_of_peak) {
+            break;
+        }
+        if point.axial_strain > params.max_axial_strain {
+            return Err(Error::NoResult(format!(
+                "UCS: no peak before axial strain {} (stress still {:.3e} Pa)",
+                params.max_axial_strain, point.axial_stress_pa
+            )));
+        }
+    }
+
+    let in_range = |lo: Real, hi: Real| -> Vec<&UcsPoint> {
+        curve[..=peak_index]
+            .iter()
+            .filter(|q| q.axial_stress_pa >= lo * peak && q.axial_stress_pa <= hi * peak)
+            .collect()
+    };
+    let linear = in_range(0.4, 0.6);
+    let youngs = slope(&linear.iter().map(|q| (q.axial_strain, q.axial_stress_pa)).collect::<Vec<_>>())
+        .ok_or_else(|| Error::NoResult("UCS: too few points to fit E".into()))?;
+    let poisson = slope(&linear.iter().map(|q| (q.axial_strain, q.lateral_strain)).collect::<Vec<_>>())
+        .unwrap_or(Real::NAN);
+    let nu = poisson;
+    let toughness = fracture_toughness(&energy, peak_index, specimen.mean_diameter(), youngs, nu);
+    let (tension, shear) = super::toughness::count_modes(&sim);
+    let result = UcsResult {
+        peak_stress_pa: peak,
+        peak_strain: curve[peak_index].axial_strain,
+        youngs_modulus_pa: youngs,
+        poisson_ratio: nu,
+        broken_tension: tension,
+        broken_shear: shear,
+        toughness,
+        energy: sim.ledger,
+        energy_balance_error: sim.ledger.relative_balance_error(),
+        particles: sim.particles.len(),
+        steps: sim.step_count(),
+        timestep_s: sim.dt(),
+        curve,
+    };
+    Ok((result, sim))
+}
