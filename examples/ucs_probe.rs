@@ -12,8 +12,9 @@ fn main() {
     println!("gen n={} {:?}", s.len(), t.elapsed());
     let mut params = UcsParams::default();
     params.sim.threads = 2;
+    if let Ok(f) = std::env::var("SF") { params.sim.safety_factor = f.parse().unwrap(); }
     let t = std::time::Instant::now();
-    let (r, _) = run_ucs(&m, &s, &params, &mut |q| if std::env::var("PTS").is_ok() { println!("{:.5e} {:.4e} {:.4e} {}", q.axial_strain, q.axial_stress_pa, q.lateral_strain, q.broken_bonds) }).unwrap();
+    let (r, _) = run_ucs(&m, &s, &params, &mut |q| if std::env::var("PTS").is_ok() { println!("{:.5e} {:.4e} {:.4e} {} {:.3e}", q.axial_strain, q.axial_stress_pa, q.lateral_strain, q.broken_bonds, q.energy_balance_error) }).unwrap();
     println!("UCS sc={:.3e} E={:.3e} nu={:.3} peak_strain={:.4} tens={} shear={} toughness={:?} err={:.2e} steps={} dt={:.3e} {:?}",
         r.peak_stress_pa, r.youngs_modulus_pa, r.poisson_ratio, r.peak_strain, r.broken_tension, r.broken_shear, r.toughness, r.energy_balance_error, r.steps, r.timestep_s, t.elapsed());
     println!("ledger {:?}", r.energy);

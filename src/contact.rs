@@ -118,6 +118,7 @@ pub struct ContactOutcome {
 /// The normal force is total (`kn · overlap`), the shear force incremental, so slip history is
 /// kept. Energies are exact for linear springs: the slip loss is the elastic energy the Coulomb
 /// cap removes, and a break releases the bond's stored energy beyond what the unbonded contact keeps.
+#[inline]
 pub fn update_contact(
     law: &ContactLaw,
     shear_force: &mut Real,

@@ -7,6 +7,7 @@
 //! the order of one time step.
 #![deny(unsafe_code)]
 
+
 pub mod contact;
 pub mod energy;
 pub mod error;

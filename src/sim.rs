@@ -134,6 +134,8 @@ struct Derived {
     wall_incidence: Incidence,
     pair_forces: Vec<PairForce>,
     wall_forces: Vec<WallForce>,
+    /// Smallest radius, for the per-step divergence test.
+    min_radius: Real,
 }
 
 /// A 2D bonded-particle DEM simulation.
@@ -681,8 +683,8 @@ impl Simulation {
                             0.5 * (mass[id] * v_old.norm_squared() + inertia[id] * w_old * w_old);
                         pos[k] += v_old * dt;
                         angle[k] += w_old * dt;
-                        sums.max_speed = sums.max_speed.max(v_old.norm());
-                        sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm());
+                        sums.max_speed = sums.max_speed.max(v_old.norm_squared());
+                        sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm_squared());
                         continue;
                     }
                     let fd = Vec2::new(
@@ -701,10 +703,10 @@ impl Simulation {
                     spin[k] = w_new;
                     pos[k] += v_new * dt;
                     angle[k] += w_new * dt;
-                    let speed = v_new.norm();
-                    sums.non_finite |= !(speed.is_finite() && w_new.is_finite());
-                    sums.max_speed = sums.max_speed.max(speed);
-                    sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm());
+                    let speed2 = v_new.norm_squared();
+                    sums.non_finite |= !(speed2.is_finite() && w_new.is_finite());
+                    sums.max_speed = sums.max_speed.max(speed2);
+                    sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm_squared());
                 }
                 sums
             })
@@ -718,6 +720,9 @@ impl Simulation {
             total.non_finite |= c.non_finite;
             total.driven_work += c.driven_work;
         }
+        // Chunks track squared values to avoid a square root per particle.
+        total.max_speed = total.max_speed.sqrt();
+        total.max_drift = total.max_drift.sqrt();
         total
     }
 
@@ -733,7 +738,7 @@ impl Simulation {
 
     fn check_divergence(&mut self, moved: &ParticleSums) -> Result<()> {
         let l = &self.ledger;
-        let r_min = self.particles.radius.iter().cloned().fold(Real::INFINITY, Real::min);
+        let r_min = self.derived.min_radius;
         let energy_scale = l.initial.abs()
             + self.driven_work.abs()
             + self.walls.iter().map(|w| w.work.abs()).sum::<Real>();
@@ -825,6 +830,12 @@ impl Simulation {
 
     fn rebuild_incidence(&mut self) {
         let n = self.particles.len();
+        self.derived.min_radius = self
+            .particles
+            .radius
+            .iter()
+            .cloned()
+            .fold(Real::INFINITY, Real::min);
         self.derived.incidence =
             Incidence::build(n, self.contacts.iter().map(|c| (c.i, Some(c.j))));
         self.derived.wall_incidence =

@@ -143,12 +143,14 @@ impl Specimen {
             eliminate_floaters(&mut sim, 2)?;
         }
         sim.bond_contacts();
-        let bonds = sim
+        let bonds: Vec<(u32, u32)> = sim
             .contacts()
             .iter()
             .filter(|c| c.bond == crate::contact::BondState::Intact)
             .map(|c| (c.i, c.j))
             .collect();
+        let (positions, radii, bonds) =
+            spatial_order(&sim.particles.pos, &sim.particles.radius, &bonds);
         let outline = match params.shape {
             Shape::Rectangle { width_m, height_m } => width_m * height_m,
             Shape::Disk { diameter_m } => std::f64::consts::PI * 0.25 * diameter_m * diameter_m,
@@ -159,8 +161,8 @@ impl Specimen {
             shape: params.shape,
             seed: params.seed,
             porosity: 1.0 - sim.particles.solid_area() / outline,
-            positions: sim.particles.pos.clone(),
-            radii: sim.particles.radius.clone(),
+            positions,
+            radii,
             bonds,
         })
     }
@@ -330,6 +332,53 @@ fn place_without_overlap(
         }
     }
     Ok(pos)
+}
+
+/// Renumbers particles along a Z-order (Morton) curve, so that neighbours have nearby indices:
+/// contacts then touch memory that is close, and each thread's chunk of contacts mostly reads
+/// particles its own core just wrote.
+fn spatial_order(
+    pos: &[Vec2],
+    radii: &[Real],
+    bonds: &[(u32, u32)],
+) -> (Vec<Vec2>, Vec<Real>, Vec<(u32, u32)>) {
+    let mut lo = Vec2::repeat(Real::INFINITY);
+    for p in pos {
+        lo = lo.inf(p);
+    }
+    let cell = radii.iter().cloned().fold(0.0, Real::max).max(Real::MIN_POSITIVE);
+    let spread = |mut v: u64| {
+        v &= 0xffff_ffff;
+        v = (v | (v << 16)) & 0x0000_ffff_0000_ffff;
+        v = (v | (v << 8)) & 0x00ff_00ff_00ff_00ff;
+        v = (v | (v << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+        v = (v | (v << 2)) & 0x3333_3333_3333_3333;
+        (v | (v << 1)) & 0x5555_5555_5555_5555
+    };
+    let key = |p: &Vec2| {
+        let cx = ((p.x - lo.x) / cell) as u64;
+        let cy = ((p.y - lo.y) / cell) as u64;
+        spread(cx) | (spread(cy) << 1)
+    };
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    order.sort_by_key(|&k| (key(&pos[k]), k));
+    let mut new_index = vec![0u32; pos.len()];
+    for (new, &old) in order.iter().enumerate() {
+        new_index[old] = new as u32;
+    }
+    let mut bonds: Vec<(u32, u32)> = bonds
+        .iter()
+        .map(|&(i, j)| {
+            let (a, b) = (new_index[i as usize], new_index[j as usize]);
+            (a.min(b), a.max(b))
+        })
+        .collect();
+    bonds.sort_unstable();
+    (
+        order.iter().map(|&k| pos[k]).collect(),
+        order.iter().map(|&k| radii[k]).collect(),
+        bonds,
+    )
 }
 
 fn run_steps(sim: &mut Simulation, n: usize) -> Result<()> {

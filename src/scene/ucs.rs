@@ -81,6 +81,8 @@ pub struct UcsPoint {
     /// Extension positive.
     pub lateral_strain: Real,
     pub broken_bonds: usize,
+    /// Relative energy-balance error of the run so far.
+    pub energy_balance_error: Real,
 }
 
 /// What a UCS run measured.
@@ -154,6 +156,7 @@ pub fn run_ucs(
             axial_stress_pa: force / params.record_every_steps as Real / (width_m * DEPTH_M),
             lateral_strain: (mean_x(&sim, &right) - mean_x(&sim, &left) - width0) / width0,
             broken_bonds: sim.breaks.len(),
+            energy_balance_error: sim.ledger.relative_balance_error(),
         };
         on_point(&point);
         energy.push(EnergySample::of(&sim));
