@@ -8,6 +8,7 @@
 #![deny(unsafe_code)]
 
 
+pub mod calibrate;
 pub mod contact;
 pub mod energy;
 pub mod error;

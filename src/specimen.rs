@@ -20,6 +20,9 @@ use std::path::Path;
 /// Format version written into specimen files.
 const SPECIMEN_VERSION: u32 = 1;
 
+/// Contact modulus used while packing (Pa); the specimen's own stiffness applies once bonded.
+const PACKING_MODULUS_PA: Real = 30.0e9;
+
 /// The outline of a specimen. Rectangles span `x ∈ [0, width]`, `y ∈ [−height, 0]` (top
 /// surface at y = 0); disks are centred on the origin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -106,16 +109,21 @@ impl Specimen {
         let small: Vec<Real> = radii.iter().map(|r| r * START_SCALE).collect();
         let pos = place_without_overlap(&small, lo, hi, &mut rng)?;
 
-        // Frictionless, unbonded packing inside four walls.
+        // Frictionless, unbonded packing inside four walls. Packing stiffness and density are
+        // fixed, so the geometry depends only on radii, porosity, shape and seed (and one
+        // cached specimen serves every stiffness a calibration tries).
         let packing_material = Material {
             friction: 0.0,
+            contact_modulus_pa: PACKING_MODULUS_PA,
+            stiffness_ratio: 4.0,
+            density_kg_per_m3: 2650.0,
             ..material.clone()
         };
         let config = SimConfig {
             threads: params.threads,
             ..SimConfig::default()
         };
-        let (kn, ks) = (material.kn(), material.ks());
+        let (kn, ks) = (packing_material.kn(), packing_material.ks());
         let walls = vec![
             Wall::new("bottom", lo, Vec2::new(hi.x, lo.y), kn, ks, 0.0),
             Wall::new("right", Vec2::new(hi.x, lo.y), hi, kn, ks, 0.0),
@@ -165,6 +173,36 @@ impl Specimen {
             radii,
             bonds,
         })
+    }
+
+    /// Reads the specimen for these inputs from `cache_dir` if it was made before, otherwise
+    /// generates it and stores it there. Only what shapes the packing (radii, porosity, shape,
+    /// seed) keys the cache, so calibration rounds reuse one specimen.
+    pub fn load_or_generate(
+        material: &Material,
+        params: &GenerationParams,
+        cache_dir: Option<&Path>,
+    ) -> Result<Specimen> {
+        let Some(dir) = cache_dir else {
+            return Specimen::generate(material, params);
+        };
+        let key = format!(
+            "v{SPECIMEN_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            material.radius_min_m,
+            material.radius_max_m,
+            material.radius_distribution,
+            material.porosity,
+            params.shape,
+            params.seed
+        );
+        let path = dir.join(format!("specimen-{:016x}.json", fnv1a(key.as_bytes())));
+        if path.is_file() {
+            return Specimen::load(&path);
+        }
+        let specimen = Specimen::generate(material, params)?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        specimen.save(&path)?;
+        Ok(specimen)
     }
 
     pub fn len(&self) -> usize {
@@ -242,6 +280,13 @@ impl Specimen {
             config,
         )
     }
+}
+
+/// 64-bit FNV-1a: a stable file-name hash (the standard library's hasher may change).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// Radii drawn from the material's distribution until their disks cover `solid_area`.

@@ -76,11 +76,15 @@ pub(crate) fn slope(points: &[(Real, Real)]) -> Option<Real> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
-/// True once the load has fallen below `fraction` of its peak after the specimen has started
-/// to fail (bonds broken: at least 10, and at least 0.5 % of those installed), so the noise of
-/// the first contacts is not taken for a peak.
-pub(crate) fn failing(sim: &Simulation, peak: Real, load: Real, fraction: Real) -> bool {
-    let installed = sim.breaks.len() + sim.intact_bonds();
-    let broken = sim.breaks.len();
-    peak > 0.0 && load < fraction * peak && broken >= 10 && broken * 200 >= installed
+/// True once the load has fallen below `fraction` of its peak after at least `min_broken`
+/// bonds have broken (about one crack across the specimen), so that local crushing at the
+/// first platen contacts is not taken for the peak.
+pub(crate) fn failing(
+    sim: &Simulation,
+    peak: Real,
+    load: Real,
+    fraction: Real,
+    min_broken: usize,
+) -> bool {
+    peak > 0.0 && load < fraction * peak && sim.breaks.len() >= min_broken.max(10)
 }

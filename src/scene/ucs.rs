@@ -91,10 +91,15 @@ pub struct UcsResult {
     /// Peak axial stress σc (Pa).
     pub peak_stress_pa: Real,
     pub peak_strain: Real,
-    /// Tangent Young's modulus at 50 % of peak (fit over 40–60 %), Pa.
+    /// Tangent Young's modulus at 50 % of peak (least-squares slope over 40–60 % of peak), Pa.
     pub youngs_modulus_pa: Real,
-    /// Tangent Poisson's ratio over the same range.
+    /// Secant Poisson's ratio at 50 % of peak: −lateral / axial strain there (the lateral
+    /// strain is the change of distance between the specimen's side bands).
     pub poisson_ratio: Real,
+    /// Secant modulus at 50 % of peak (Pa), for comparison with E.
+    pub secant_modulus_pa: Real,
+    /// Tangent Poisson's ratio over 40–60 % of peak, for comparison with ν.
+    pub tangent_poisson_ratio: Real,
     pub broken_tension: usize,
     pub broken_shear: usize,
     pub toughness: Option<Toughness>,
@@ -116,7 +121,7 @@ pub fn run_ucs(
     on_point: &mut dyn FnMut(&UcsPoint),
 ) -> Result<(UcsResult, Simulation)> {
     params.validate()?;
-    let Shape::Rectangle { width_m, .. } = specimen.shape else {
+    let Shape::Rectangle { width_m, height_m } = specimen.shape else {
         return Err(Error::invalid(
             "specimen.shape",
             "disk",
@@ -141,6 +146,8 @@ pub fn run_ucs(
     let width0 = mean_x(&sim, &right) - mean_x(&sim, &left);
     let gap0 = platen_gap(&sim, platens);
 
+    // Broken bonds in one crack along the specimen's height.
+    let crack_across = (height_m / specimen.mean_diameter()) as usize;
     let mut curve = Vec::new();
     let mut energy = Vec::new();
     let (mut peak, mut peak_index) = (0.0, 0);
@@ -165,7 +172,13 @@ pub fn run_ucs(
             peak = point.axial_stress_pa;
             peak_index = curve.len() - 1;
         }
-        if failing(&sim, peak, point.axial_stress_pa, params.stop_fraction_of_peak) {
+        if failing(
+            &sim,
+            peak,
+            point.axial_stress_pa,
+            params.stop_fraction_of_peak,
+            crack_across,
+        ) {
             break;
         }
         if point.axial_strain > params.max_axial_strain {
@@ -185,9 +198,21 @@ pub fn run_ucs(
     let linear = in_range(0.4, 0.6);
     let youngs = slope(&linear.iter().map(|q| (q.axial_strain, q.axial_stress_pa)).collect::<Vec<_>>())
         .ok_or_else(|| Error::NoResult("UCS: too few points to fit E".into()))?;
-    let poisson = slope(&linear.iter().map(|q| (q.axial_strain, q.lateral_strain)).collect::<Vec<_>>())
-        .unwrap_or(Real::NAN);
-    let nu = poisson;
+    let tangent_poisson = slope(
+        &linear
+            .iter()
+            .map(|q| (q.axial_strain, q.lateral_strain))
+            .collect::<Vec<_>>(),
+    )
+    .unwrap_or(Real::NAN);
+    // The first point at or above half the peak, for the secant values.
+    let half = curve[..=peak_index]
+        .iter()
+        .find(|q| q.axial_stress_pa >= 0.5 * peak)
+        .copied()
+        .unwrap_or(curve[peak_index]);
+    let nu = half.lateral_strain / half.axial_strain;
+    let secant = half.axial_stress_pa / half.axial_strain;
     let toughness = fracture_toughness(&energy, peak_index, specimen.mean_diameter(), youngs, nu);
     let (tension, shear) = super::toughness::count_modes(&sim);
     let result = UcsResult {
@@ -195,6 +220,8 @@ pub fn run_ucs(
         peak_strain: curve[peak_index].axial_strain,
         youngs_modulus_pa: youngs,
         poisson_ratio: nu,
+        secant_modulus_pa: secant,
+        tangent_poisson_ratio: tangent_poisson,
         broken_tension: tension,
         broken_shear: shear,
         toughness,

@@ -1,0 +1,315 @@
+//! Calibration: measure a material's macro properties (UCS, BTS, energy-balance K_IC) and
+//! search its micro properties (Ec, kn/ks, Tn, Ts) for target macro properties.
+//!
+//! The search uses the model's near-separable scalings: E ∝ Ec at fixed kn/ks, ν rises with
+//! kn/ks, σt ∝ Tn, σc ∝ Ts (at fixed Tn). Each round measures, then rescales every micro
+//! property by its target ratio; a few rounds converge because the couplings are weak.
+
+use crate::error::{Error, Result, check_range};
+use crate::material::Material;
+use crate::math::Real;
+use crate::scene::bts::{BtsPoint, BtsResult, run_bts};
+use crate::scene::ucs::{UcsParams, UcsPoint, UcsResult, run_ucs};
+use crate::sim::Simulation;
+use crate::specimen::{GenerationParams, Shape, Specimen};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Macro properties a synthetic rock should have.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MacroTargets {
+    pub ucs_pa: Real,
+    pub tensile_strength_pa: Real,
+    pub youngs_modulus_pa: Real,
+    pub poisson_ratio: Real,
+    /// Checked, not searched for: no micro property is left to tune it independently.
+    pub k_ic_pa_sqrt_m: Real,
+}
+
+impl MacroTargets {
+    /// Table 1 of the paper (synthetic Idaho basalt, PFC2D).
+    pub fn idaho_basalt() -> Self {
+        MacroTargets {
+            ucs_pa: 28.4e6,
+            tensile_strength_pa: 6.6e6,
+            youngs_modulus_pa: 9.66e9,
+            poisson_ratio: 0.21,
+            k_ic_pa_sqrt_m: 0.81e6,
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        check_range("ucs_pa", self.ucs_pa, 1e5, 1e10, "0.1 MPa to 10 GPa")?;
+        check_range(
+            "tensile_strength_pa",
+            self.tensile_strength_pa,
+            1e4,
+            1e9,
+            "0.01 MPa to 1 GPa",
+        )?;
+        check_range(
+            "youngs_modulus_pa",
+            self.youngs_modulus_pa,
+            1e7,
+            1e12,
+            "0.01 to 1000 GPa",
+        )?;
+        check_range("poisson_ratio", self.poisson_ratio, 0.01, 0.45, "0.01 to 0.45")?;
+        check_range(
+            "k_ic_pa_sqrt_m",
+            self.k_ic_pa_sqrt_m,
+            1e3,
+            1e9,
+            "1e3 to 1e9 Pa·√m",
+        )
+    }
+}
+
+/// The specimens and loading of a calibration check. Defaults are the paper's sizes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CheckSetup {
+    pub ucs_width_m: Real,
+    pub ucs_height_m: Real,
+    pub bts_diameter_m: Real,
+    pub seed: u64,
+    pub test: UcsParams,
+}
+
+impl Default for CheckSetup {
+    fn default() -> Self {
+        CheckSetup {
+            ucs_width_m: 0.052,
+            ucs_height_m: 0.104,
+            bts_diameter_m: 0.052,
+            seed: 1,
+            test: UcsParams::default(),
+        }
+    }
+}
+
+impl CheckSetup {
+    /// The UCS and BTS specimens, generated or read from `cache_dir`.
+    pub fn specimens(
+        &self,
+        material: &Material,
+        cache_dir: Option<&Path>,
+    ) -> Result<(Specimen, Specimen)> {
+        let threads = self.test.sim.threads;
+        let ucs = GenerationParams {
+            threads,
+            ..GenerationParams::new(
+                Shape::Rectangle {
+                    width_m: self.ucs_width_m,
+                    height_m: self.ucs_height_m,
+                },
+                self.seed,
+            )
+        };
+        let bts = GenerationParams {
+            threads,
+            ..GenerationParams::new(
+                Shape::Disk {
+                    diameter_m: self.bts_diameter_m,
+                },
+                self.seed,
+            )
+        };
+        Ok((
+            Specimen::load_or_generate(material, &ucs, cache_dir)?,
+            Specimen::load_or_generate(material, &bts, cache_dir)?,
+        ))
+    }
+}
+
+/// Macro properties measured on one material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MacroProperties {
+    pub ucs_pa: Real,
+    pub tensile_strength_pa: Real,
+    pub youngs_modulus_pa: Real,
+    pub poisson_ratio: Real,
+    /// From the BTS energy balance with the UCS's E and ν.
+    pub k_ic_pa_sqrt_m: Real,
+    pub g_ic_j_per_m2: Real,
+    pub ucs: UcsResult,
+    pub bts: BtsResult,
+}
+
+/// What a measurement hands back besides the numbers: the final states, for pictures.
+pub struct Measurement {
+    pub properties: MacroProperties,
+    pub ucs_sim: Simulation,
+    pub bts_sim: Simulation,
+}
+
+/// Progress of a measurement, for display.
+pub enum Progress<'a> {
+    Ucs(&'a UcsPoint),
+    Bts(&'a BtsPoint),
+}
+
+/// Runs UCS then BTS on the given specimens.
+pub fn measure(
+    material: &Material,
+    specimens: &(Specimen, Specimen),
+    params: &UcsParams,
+    on_progress: &mut dyn FnMut(Progress),
+) -> Result<Measurement> {
+    let (ucs, ucs_sim) = run_ucs(material, &specimens.0, params, &mut |p| {
+        on_progress(Progress::Ucs(p))
+    })?;
+    let (bts, bts_sim) = run_bts(
+        material,
+        &specimens.1,
+        params,
+        (ucs.youngs_modulus_pa, ucs.poisson_ratio),
+        &mut |p| on_progress(Progress::Bts(p)),
+    )?;
+    let toughness = bts.toughness.ok_or_else(|| {
+        Error::NoResult("BTS: too few cracking points for the energy-balance G_IC".into())
+    })?;
+    Ok(Measurement {
+        properties: MacroProperties {
+            ucs_pa: ucs.peak_stress_pa,
+            tensile_strength_pa: bts.tensile_strength_pa,
+            youngs_modulus_pa: ucs.youngs_modulus_pa,
+            poisson_ratio: ucs.poisson_ratio,
+            k_ic_pa_sqrt_m: toughness.k_ic_pa_sqrt_m,
+            g_ic_j_per_m2: toughness.g_ic_j_per_m2,
+            ucs,
+            bts,
+        },
+        ucs_sim,
+        bts_sim,
+    })
+}
+
+/// Relative tolerances of a calibration (ν absolute).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tolerances {
+    pub ucs: Real,
+    pub tensile_strength: Real,
+    pub youngs_modulus: Real,
+    pub poisson_ratio_abs: Real,
+    pub k_ic: Real,
+}
+
+impl Default for Tolerances {
+    /// Issue #2's acceptance bands.
+    fn default() -> Self {
+        Tolerances {
+            ucs: 0.10,
+            tensile_strength: 0.10,
+            youngs_modulus: 0.10,
+            poisson_ratio_abs: 0.05,
+            k_ic: 0.25,
+        }
+    }
+}
+
+/// Which targets a measurement meets.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    pub ucs: bool,
+    pub tensile_strength: bool,
+    pub youngs_modulus: bool,
+    pub poisson_ratio: bool,
+    pub k_ic: bool,
+}
+
+impl Verdict {
+    pub fn of(m: &MacroProperties, t: &MacroTargets, tol: &Tolerances) -> Self {
+        let within = |v: Real, target: Real, rel: Real| (v / target - 1.0).abs() <= rel;
+        Verdict {
+            ucs: within(m.ucs_pa, t.ucs_pa, tol.ucs),
+            tensile_strength: within(
+                m.tensile_strength_pa,
+                t.tensile_strength_pa,
+                tol.tensile_strength,
+            ),
+            youngs_modulus: within(m.youngs_modulus_pa, t.youngs_modulus_pa, tol.youngs_modulus),
+            poisson_ratio: (m.poisson_ratio - t.poisson_ratio).abs() <= tol.poisson_ratio_abs,
+            k_ic: within(m.k_ic_pa_sqrt_m, t.k_ic_pa_sqrt_m, tol.k_ic),
+        }
+    }
+
+    /// The four searched targets are met (K_IC is reported, not searched).
+    pub fn searched_met(&self) -> bool {
+        self.ucs && self.tensile_strength && self.youngs_modulus && self.poisson_ratio
+    }
+}
+
+/// One round of the search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationRound {
+    pub round: usize,
+    pub material: Material,
+    pub measured: MacroProperties,
+    pub verdict: Verdict,
+}
+
+/// Searches micro properties, starting from `start`, until the four searched targets are met
+/// within half their tolerance (margin for seed scatter) or `max_rounds` is reached. Returns
+/// every round; the last one holds the best material.
+pub fn calibrate(
+    start: &Material,
+    targets: &MacroTargets,
+    specimens: &(Specimen, Specimen),
+    params: &UcsParams,
+    max_rounds: usize,
+    on_round: &mut dyn FnMut(&CalibrationRound),
+) -> Result<Vec<CalibrationRound>> {
+    targets.validate()?;
+    if max_rounds == 0 {
+        return Err(Error::invalid("max_rounds", 0, "≥ 1"));
+    }
+    let tol = Tolerances::default();
+    let goal = Tolerances {
+        ucs: 0.5 * tol.ucs,
+        tensile_strength: 0.5 * tol.tensile_strength,
+        youngs_modulus: 0.5 * tol.youngs_modulus,
+        poisson_ratio_abs: 0.5 * tol.poisson_ratio_abs,
+        k_ic: tol.k_ic,
+    };
+    let mut material = start.clone();
+    let mut rounds = Vec::new();
+    for round in 1..=max_rounds {
+        let m = measure(&material, specimens, params, &mut |_| {})?.properties;
+        let record = CalibrationRound {
+            round,
+            material: material.clone(),
+            verdict: Verdict::of(&m, targets, &tol),
+            measured: m,
+        };
+        on_round(&record);
+        let m = &record.measured;
+        let done = Verdict::of(m, targets, &goal).searched_met();
+        rounds.push(record.clone());
+        if done {
+            break;
+        }
+        material = rescale(&material, m, targets);
+    }
+    Ok(rounds)
+}
+
+/// One search step: every micro property scaled by the ratio of its macro target.
+fn rescale(material: &Material, m: &MacroProperties, t: &MacroTargets) -> Material {
+    // ν grows with kn/ks − 1 about proportionally; keep kn/ks within [1, 10].
+    let excess = (material.stiffness_ratio - 1.0).max(0.05);
+    let ratio = (1.0 + excess * (t.poisson_ratio / m.poisson_ratio.max(0.01))).clamp(1.0, 10.0);
+    // E also falls with kn/ks at fixed Ec (ks = kn / ratio): correct Ec for both.
+    let stiffness_change = ((1.0 + 1.0 / ratio) / (1.0 + 1.0 / material.stiffness_ratio)).sqrt();
+    let ec = material.contact_modulus_pa * (t.youngs_modulus_pa / m.youngs_modulus_pa)
+        / stiffness_change;
+    Material {
+        contact_modulus_pa: ec,
+        stiffness_ratio: ratio,
+        bond_normal_strength_n_per_m: material.bond_normal_strength_n_per_m
+            * (t.tensile_strength_pa / m.tensile_strength_pa),
+        bond_shear_strength_n_per_m: material.bond_shear_strength_n_per_m * (t.ucs_pa / m.ucs_pa),
+        ..material.clone()
+    }
+}
