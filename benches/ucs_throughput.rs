@@ -27,7 +27,11 @@ fn main() {
         params.threads = 2;
         let t = Instant::now();
         let s = Specimen::generate(&material, &params).expect("generation");
-        println!("generated {} disks in {:.2} s", s.len(), t.elapsed().as_secs_f64());
+        println!(
+            "generated {} disks in {:.2} s",
+            s.len(),
+            t.elapsed().as_secs_f64()
+        );
         s.save(&cache).expect("cache specimen");
         s
     });
@@ -40,8 +44,22 @@ fn main() {
         let mut sim = specimen.simulation(&material, vec![], config).expect("sim");
         let (kn, ks) = (material.kn(), material.ks());
         let y_lo = -0.104 - 1e-3;
-        let mut bottom = Wall::new("bottom", Vec2::new(-0.03, y_lo + 1e-3 - 0.5e-3), Vec2::new(0.08, y_lo + 1e-3 - 0.5e-3), kn, ks, 0.0);
-        let mut top = Wall::new("top", Vec2::new(0.08, 0.5e-3), Vec2::new(-0.03, 0.5e-3), kn, ks, 0.0);
+        let mut bottom = Wall::new(
+            "bottom",
+            Vec2::new(-0.03, y_lo + 1e-3 - 0.5e-3),
+            Vec2::new(0.08, y_lo + 1e-3 - 0.5e-3),
+            kn,
+            ks,
+            0.0,
+        );
+        let mut top = Wall::new(
+            "top",
+            Vec2::new(0.08, 0.5e-3),
+            Vec2::new(-0.03, 0.5e-3),
+            kn,
+            ks,
+            0.0,
+        );
         bottom.velocity = Vec2::new(0.0, 0.05);
         top.velocity = Vec2::new(0.0, -0.05);
         sim.add_wall(bottom).expect("wall");

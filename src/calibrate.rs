@@ -55,7 +55,13 @@ impl MacroTargets {
             1e12,
             "0.01 to 1000 GPa",
         )?;
-        check_range("poisson_ratio", self.poisson_ratio, 0.01, 0.45, "0.01 to 0.45")?;
+        check_range(
+            "poisson_ratio",
+            self.poisson_ratio,
+            0.01,
+            0.45,
+            "0.01 to 0.45",
+        )?;
         check_range(
             "k_ic_pa_sqrt_m",
             self.k_ic_pa_sqrt_m,

@@ -55,7 +55,10 @@ impl fmt::Display for Error {
                 field,
                 value,
                 allowed,
-            } => write!(f, "invalid value for `{field}`: {value} (allowed: {allowed})"),
+            } => write!(
+                f,
+                "invalid value for `{field}`: {value} (allowed: {allowed})"
+            ),
             Error::Diverged {
                 step,
                 time_s,

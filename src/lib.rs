@@ -7,7 +7,6 @@
 //! the order of one time step.
 #![deny(unsafe_code)]
 
-
 pub mod calibrate;
 pub mod contact;
 pub mod energy;

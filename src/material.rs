@@ -149,7 +149,11 @@ impl Material {
             ));
         }
         if !(self.porosity > 0.0 && self.porosity < 1.0) {
-            return Err(Error::invalid("porosity", self.porosity, "(0, 1) exclusive"));
+            return Err(Error::invalid(
+                "porosity",
+                self.porosity,
+                "(0, 1) exclusive",
+            ));
         }
         Ok(())
     }

@@ -34,7 +34,11 @@ impl Particles {
             .iter()
             .map(|r| density * std::f64::consts::PI * r * r * crate::math::DEPTH_M)
             .collect();
-        let inertia = mass.iter().zip(&radius).map(|(m, r)| 0.5 * m * r * r).collect();
+        let inertia = mass
+            .iter()
+            .zip(&radius)
+            .map(|(m, r)| 0.5 * m * r * r)
+            .collect();
         Particles {
             pos,
             vel: vec![Vec2::zeros(); n],

@@ -71,7 +71,11 @@ impl SimConfig {
             && self.safety_factor > 0.0
             && self.safety_factor <= 1.0)
         {
-            return Err(Error::invalid("safety_factor", self.safety_factor, "(0, 1]"));
+            return Err(Error::invalid(
+                "safety_factor",
+                self.safety_factor,
+                "(0, 1]",
+            ));
         }
         if let Some(dt) = self.timestep_s {
             check_positive("timestep_s", dt)?;
@@ -83,7 +87,11 @@ impl SimConfig {
             && self.skin_fraction > 0.0
             && self.skin_fraction <= 2.0)
         {
-            return Err(Error::invalid("skin_fraction", self.skin_fraction, "(0, 2]"));
+            return Err(Error::invalid(
+                "skin_fraction",
+                self.skin_fraction,
+                "(0, 2]",
+            ));
         }
         Ok(())
     }
@@ -253,7 +261,8 @@ impl Simulation {
             particles,
             derived: Derived::default(),
         };
-        let mut bonded: Vec<(u32, u32)> = bonds.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
+        let mut bonded: Vec<(u32, u32)> =
+            bonds.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
         bonded.sort_unstable();
         bonded.dedup();
         sim.contacts = bonded
@@ -369,10 +378,18 @@ impl Simulation {
         }
         let p = &self.particles;
         let pick = |v: &Vec<Real>| -> Vec<Real> {
-            v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect()
+            v.iter()
+                .zip(keep)
+                .filter(|(_, k)| **k)
+                .map(|(x, _)| *x)
+                .collect()
         };
         let pick2 = |v: &Vec<Vec2>| -> Vec<Vec2> {
-            v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect()
+            v.iter()
+                .zip(keep)
+                .filter(|(_, k)| **k)
+                .map(|(x, _)| *x)
+                .collect()
         };
         self.particles = Particles {
             pos: pick2(&p.pos),
@@ -382,7 +399,13 @@ impl Simulation {
             radius: pick(&p.radius),
             mass: pick(&p.mass),
             inertia: pick(&p.inertia),
-            fixed: p.fixed.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect(),
+            fixed: p
+                .fixed
+                .iter()
+                .zip(keep)
+                .filter(|(_, k)| **k)
+                .map(|(x, _)| *x)
+                .collect(),
         };
         self.contacts = self
             .contacts
@@ -453,7 +476,10 @@ impl Simulation {
 
     /// Sets all velocities and spins to zero (used while packing).
     pub fn freeze(&mut self) {
-        self.particles.vel.iter_mut().for_each(|v| *v = Vec2::zeros());
+        self.particles
+            .vel
+            .iter_mut()
+            .for_each(|v| *v = Vec2::zeros());
         self.particles.spin.iter_mut().for_each(|w| *w = 0.0);
     }
 
@@ -684,7 +710,8 @@ impl Simulation {
                         pos[k] += v_old * dt;
                         angle[k] += w_old * dt;
                         sums.max_speed = sums.max_speed.max(v_old.norm_squared());
-                        sums.max_drift = sums.max_drift.max((pos[k] - reference[id]).norm_squared());
+                        sums.max_drift =
+                            sums.max_drift.max((pos[k] - reference[id]).norm_squared());
                         continue;
                     }
                     let fd = Vec2::new(
@@ -887,9 +914,10 @@ impl Simulation {
             .contacts
             .iter()
             .all(|c| (c.i as usize) < n && (c.j as usize) < n)
-            && sim.wall_contacts.iter().all(|c| {
-                (c.particle as usize) < n && (c.wall as usize) < sim.walls.len()
-            })
+            && sim
+                .wall_contacts
+                .iter()
+                .all(|c| (c.particle as usize) < n && (c.wall as usize) < sim.walls.len())
             && sim.wall_reference.len() == sim.walls.len();
         if !lengths_ok || !indices_ok {
             return Err(bad("inconsistent array lengths or indices"));

@@ -133,7 +133,7 @@ impl Specimen {
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
         grow_to_porosity(&mut sim, &radii, START_SCALE)?;
-        eliminate_floaters(&mut sim, 3)?;
+        eliminate_floaters(&mut sim, 3);
 
         if let Shape::Disk { diameter_m } = params.shape {
             let r_disk = 0.5 * diameter_m;
@@ -148,7 +148,7 @@ impl Specimen {
             sim.retain_particles(&keep);
             sim.refresh_contacts();
             // On the cut surface, loose particles (fewer than 2 contacts) go; no cycling.
-            eliminate_floaters(&mut sim, 2)?;
+            eliminate_floaters(&mut sim, 2);
         }
         sim.bond_contacts();
         let bonds: Vec<(u32, u32)> = sim
@@ -246,7 +246,11 @@ impl Specimen {
         if self.positions.len() != self.radii.len() {
             return Err(Error::invalid(
                 "radii",
-                format!("{} radii for {} positions", self.radii.len(), self.positions.len()),
+                format!(
+                    "{} radii for {} positions",
+                    self.radii.len(),
+                    self.positions.len()
+                ),
                 "one radius per position",
             ));
         }
@@ -254,7 +258,11 @@ impl Specimen {
             check_positive(&format!("radii[{k}]"), *r)?;
         }
         let n = self.len() as u32;
-        if let Some(&(i, j)) = self.bonds.iter().find(|&&(i, j)| i >= n || j >= n || i == j) {
+        if let Some(&(i, j)) = self
+            .bonds
+            .iter()
+            .find(|&&(i, j)| i >= n || j >= n || i == j)
+        {
             return Err(Error::invalid(
                 "bonds",
                 format!("({i}, {j})"),
@@ -391,7 +399,11 @@ fn spatial_order(
     for p in pos {
         lo = lo.inf(p);
     }
-    let cell = radii.iter().cloned().fold(0.0, Real::max).max(Real::MIN_POSITIVE);
+    let cell = radii
+        .iter()
+        .cloned()
+        .fold(0.0, Real::max)
+        .max(Real::MIN_POSITIVE);
     let spread = |mut v: u64| {
         v &= 0xffff_ffff;
         v = (v | (v << 16)) & 0x0000_ffff_0000_ffff;
@@ -461,16 +473,18 @@ fn quench(sim: &mut Simulation) -> Result<()> {
 
 /// Removes particles with fewer than `min_contacts` contacts until none is left. The packing
 /// is jammed at the target porosity, so few go.
-fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) -> Result<()> {
-    for _ in 0..20 {
-        let keep: Vec<bool> = sim.coordination().iter().map(|&c| c >= min_contacts).collect();
+fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) {
+    // Every round removes at least one particle, so this ends.
+    loop {
+        let keep: Vec<bool> = sim
+            .coordination()
+            .iter()
+            .map(|&c| c >= min_contacts)
+            .collect();
         if keep.iter().all(|&k| k) {
-            return Ok(());
+            return;
         }
         sim.retain_particles(&keep);
         sim.refresh_contacts();
     }
-    Err(Error::NoResult(
-        "floater elimination did not converge in 20 rounds".into(),
-    ))
 }

@@ -95,6 +95,9 @@ fn bond_breaks_in_shear_at_ts_then_slips_at_mu_fn() {
         let fs = sim.contacts()[0].shear_force.abs();
         assert!(fn_ > 0.0);
         assert!(fs <= m.friction * fn_ * (1.0 + 1e-12));
-        assert!(fs >= m.friction * fn_ * (1.0 - 1e-12), "sliding, so at the limit");
+        assert!(
+            fs >= m.friction * fn_ * (1.0 - 1e-12),
+            "sliding, so at the limit"
+        );
     }
 }

@@ -1,1 +1,560 @@
-fn main(){}
+//! The `rockcut` command line: calibrate and check synthetic rocks, generate specimens.
+
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use rockcut::calibrate::{
+    CalibrationRound, CheckSetup, MacroProperties, MacroTargets, Measurement, Progress, Tolerances,
+    Verdict, calibrate, measure,
+};
+use rockcut::output::{csv::write_csv, picture, vtk};
+use rockcut::specimen::{GenerationParams, Shape, Specimen};
+use rockcut::{Error, Material};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "rockcut",
+    version,
+    about = "2D bonded-particle DEM of hard-rock cutting by TBM disc cutters",
+    long_about = "2D bonded-particle DEM (PFC2D contact-bond model) of hard rock: calibrate a \
+                  synthetic rock with UCS, Brazilian and energy-balance fracture-toughness tests. \
+                  Lengths on the command line are in mm, stresses in MPa, moduli in GPa, speeds \
+                  in m/s; results are written in SI units with the unit in every field name."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Measure a material's macro properties (UCS: σc, E, ν; BTS: σt; energy-balance K_IC)
+    /// at the paper's specimen sizes and compare them with Table 1 of the paper.
+    Check(CheckArgs),
+    /// Search micro properties (Ec, kn/ks, Tn, Ts) for target macro properties and write the
+    /// calibrated material file.
+    Calibrate(CalibrateArgs),
+    /// Generate a bonded specimen by radius expansion and save it (JSON).
+    Generate(GenerateArgs),
+}
+
+#[derive(Args)]
+struct TestArgs {
+    /// Material: a built-in name (idaho-basalt) or a material file (.toml or .json).
+    #[arg(long, default_value = "idaho-basalt")]
+    material: String,
+    /// UCS specimen width (mm).
+    #[arg(long, default_value_t = 52.0)]
+    ucs_width_mm: f64,
+    /// UCS specimen height (mm).
+    #[arg(long, default_value_t = 104.0)]
+    ucs_height_mm: f64,
+    /// Brazilian disk diameter (mm).
+    #[arg(long, default_value_t = 52.0)]
+    bts_diameter_mm: f64,
+    /// Half-size specimens (UCS 26 × 52 mm, BTS 26 mm): about 4× faster, see docs/calibration.md
+    /// for what it changes. Overrides the three sizes above.
+    #[arg(long)]
+    quick: bool,
+    /// Speed of each platen or jaw (m/s).
+    #[arg(long, default_value_t = 0.05)]
+    platen_speed_m_per_s: f64,
+    /// Local damping coefficient α in [0, 1).
+    #[arg(long, default_value_t = 0.7)]
+    damping: f64,
+    /// Seed of the specimen generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (results do not depend on it). Default: all cores.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Folder where generated specimens are kept and reused.
+    #[arg(long, default_value = "specimens")]
+    specimen_cache: PathBuf,
+}
+
+impl TestArgs {
+    fn setup(&self) -> CheckSetup {
+        let mut setup = CheckSetup {
+            ucs_width_m: self.ucs_width_mm * 1e-3,
+            ucs_height_m: self.ucs_height_mm * 1e-3,
+            bts_diameter_m: self.bts_diameter_mm * 1e-3,
+            seed: self.seed,
+            ..CheckSetup::default()
+        };
+        if self.quick {
+            setup.ucs_width_m = 0.026;
+            setup.ucs_height_m = 0.052;
+            setup.bts_diameter_m = 0.026;
+        }
+        setup.test.platen_speed_m_per_s = self.platen_speed_m_per_s;
+        setup.test.sim.damping = self.damping;
+        setup.test.sim.threads = self.threads.unwrap_or_else(|| {
+            std::thread::available_parallelism().map_or(1, |n| n.get().min(256))
+        });
+        setup
+    }
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    #[command(flatten)]
+    test: TestArgs,
+    /// Output folder for JSON, CSV, pictures and VTK files.
+    #[arg(long, default_value = "results/check")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct CalibrateArgs {
+    #[command(flatten)]
+    test: TestArgs,
+    /// Where to write the calibrated material (TOML). An existing file is never overwritten.
+    #[arg(long)]
+    output: PathBuf,
+    /// Name of the calibrated material (default: the output file's stem).
+    #[arg(long)]
+    name: Option<String>,
+    /// Maximum search rounds (each runs one UCS and one BTS test).
+    #[arg(long, default_value_t = 8)]
+    rounds: usize,
+    /// Target uniaxial compressive strength σc (MPa). Default: Table 1, 28.4.
+    #[arg(long, default_value_t = 28.4)]
+    ucs_mpa: f64,
+    /// Target Brazilian tensile strength σt (MPa). Default: Table 1, 6.6.
+    #[arg(long, default_value_t = 6.6)]
+    tensile_mpa: f64,
+    /// Target Young's modulus E (GPa). Default: Table 1, 9.66.
+    #[arg(long, default_value_t = 9.66)]
+    youngs_gpa: f64,
+    /// Target Poisson's ratio ν. Default: Table 1, 0.21.
+    #[arg(long, default_value_t = 0.21)]
+    poisson: f64,
+    /// Fracture toughness K_IC to report against (MPa·√m); checked, not searched.
+    #[arg(long, default_value_t = 0.81)]
+    kic_mpa_sqrt_m: f64,
+}
+
+#[derive(Args)]
+struct GenerateArgs {
+    /// Material whose radii and porosity shape the packing.
+    #[arg(long, default_value = "idaho-basalt")]
+    material: String,
+    /// Rectangle width (mm); give with --height-mm.
+    #[arg(long, requires = "height_mm", conflicts_with = "diameter_mm")]
+    width_mm: Option<f64>,
+    /// Rectangle height (mm).
+    #[arg(long, requires = "width_mm")]
+    height_mm: Option<f64>,
+    /// Disk diameter (mm), instead of a rectangle.
+    #[arg(long)]
+    diameter_mm: Option<f64>,
+    /// Seed of the generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads. Default: all cores.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Output file (JSON). An existing file is never overwritten.
+    #[arg(long)]
+    output: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(args) => run_check(&args),
+        Command::Calibrate(args) => run_calibrate(&args),
+        Command::Generate(args) => run_generate(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_check(args: &CheckArgs) -> Result<(), Error> {
+    let material = Material::load(&args.test.material)?;
+    let setup = args.test.setup();
+    let targets = MacroTargets::idaho_basalt();
+    let started = Instant::now();
+    let specimens = with_spinner("generating specimens", || {
+        setup.specimens(&material, Some(&args.test.specimen_cache))
+    })?;
+    let measurement = measure_with_progress(&material, &specimens, &setup)?;
+    let m = &measurement.properties;
+    print_table(&material.name, m, &targets);
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    write_check_outputs(&args.out, &material, &setup, &measurement, &targets)?;
+    println!(
+        "\nwrote {} ({:.0} s)",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
+    refuse_overwrite(&args.output)?;
+    let start = Material::load(&args.test.material)?;
+    let setup = args.test.setup();
+    let targets = MacroTargets {
+        ucs_pa: args.ucs_mpa * 1e6,
+        tensile_strength_pa: args.tensile_mpa * 1e6,
+        youngs_modulus_pa: args.youngs_gpa * 1e9,
+        poisson_ratio: args.poisson,
+        k_ic_pa_sqrt_m: args.kic_mpa_sqrt_m * 1e6,
+    };
+    targets.validate()?;
+    let specimens = with_spinner("generating specimens", || {
+        setup.specimens(&start, Some(&args.test.specimen_cache))
+    })?;
+    let spinner = spinner("calibrating: round 1");
+    let rounds = calibrate(
+        &start,
+        &targets,
+        &specimens,
+        &setup.test,
+        args.rounds,
+        &mut |r: &CalibrationRound| {
+            spinner.println(round_line(r));
+            spinner.set_message(format!("calibrating: round {}", r.round + 1));
+        },
+    )?;
+    spinner.finish_and_clear();
+    let best = rounds.last().expect("at least one round");
+    let name = args.name.clone().unwrap_or_else(|| {
+        args.output
+            .file_stem()
+            .map_or("calibrated".into(), |s| s.to_string_lossy().into_owned())
+    });
+    let material = rockcut::Material {
+        name,
+        ..best.material.clone()
+    };
+    let header = format!(
+        "# Calibrated by `rockcut calibrate` in {} rounds; last round measured:\n# σc {:.2} MPa, \
+         σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m\n",
+        rounds.len(),
+        best.measured.ucs_pa / 1e6,
+        best.measured.tensile_strength_pa / 1e6,
+        best.measured.youngs_modulus_pa / 1e9,
+        best.measured.poisson_ratio,
+        best.measured.k_ic_pa_sqrt_m / 1e6
+    );
+    write_new(&args.output, &(header + &material.to_toml()))?;
+    let log = args.output.with_extension("rounds.json");
+    if !log.exists() {
+        write_new(&log, &to_json(&rounds))?;
+    }
+    println!("wrote {}", args.output.display());
+    if !best.verdict.searched_met() {
+        return Err(Error::NoResult(format!(
+            "calibration did not meet all targets in {} rounds (see {})",
+            rounds.len(),
+            log.display()
+        )));
+    }
+    Ok(())
+}
+
+fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
+    refuse_overwrite(&args.output)?;
+    let material = Material::load(&args.material)?;
+    let shape = match (args.width_mm, args.height_mm, args.diameter_mm) {
+        (Some(w), Some(h), None) => Shape::Rectangle {
+            width_m: w * 1e-3,
+            height_m: h * 1e-3,
+        },
+        (None, None, Some(d)) => Shape::Disk {
+            diameter_m: d * 1e-3,
+        },
+        _ => {
+            return Err(Error::invalid(
+                "shape",
+                "neither or both",
+                "--width-mm with --height-mm, or --diameter-mm",
+            ));
+        }
+    };
+    let params = GenerationParams {
+        threads: args
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        ..GenerationParams::new(shape, args.seed)
+    };
+    let specimen = with_spinner("generating specimen", || {
+        Specimen::generate(&material, &params)
+    })?;
+    specimen.save(&args.output)?;
+    println!(
+        "wrote {}: {} particles, {} bonds, porosity {:.4}",
+        args.output.display(),
+        specimen.len(),
+        specimen.bonds.len(),
+        specimen.porosity
+    );
+    Ok(())
+}
+
+/// Runs UCS and BTS with a live progress line.
+fn measure_with_progress(
+    material: &Material,
+    specimens: &(Specimen, Specimen),
+    setup: &CheckSetup,
+) -> Result<Measurement, Error> {
+    let bar = spinner("UCS");
+    let result = measure(material, specimens, &setup.test, &mut |p| match p {
+        Progress::Ucs(q) => bar.set_message(format!(
+            "UCS: axial strain {:.3} %, stress {:.2} MPa, {} bonds broken",
+            100.0 * q.axial_strain,
+            q.axial_stress_pa / 1e6,
+            q.broken_bonds
+        )),
+        Progress::Bts(q) => bar.set_message(format!(
+            "BTS: approach {:.3} mm, σ {:.2} MPa, {} bonds broken",
+            1e3 * q.displacement_m,
+            q.indirect_tensile_stress_pa / 1e6,
+            q.broken_bonds
+        )),
+    });
+    bar.finish_and_clear();
+    result
+}
+
+fn print_table(name: &str, m: &MacroProperties, t: &MacroTargets) {
+    let v = Verdict::of(m, t, &Tolerances::default());
+    let mark = |ok: bool| if ok { "ok" } else { "OUT" };
+    println!("material {name}: measured vs Table 1 (tolerance)");
+    println!(
+        "  σc    {:8.2} MPa    target {:6.2}  (±10 %)   {}",
+        m.ucs_pa / 1e6,
+        t.ucs_pa / 1e6,
+        mark(v.ucs)
+    );
+    println!(
+        "  σt    {:8.2} MPa    target {:6.2}  (±10 %)   {}",
+        m.tensile_strength_pa / 1e6,
+        t.tensile_strength_pa / 1e6,
+        mark(v.tensile_strength)
+    );
+    println!(
+        "  E     {:8.2} GPa    target {:6.2}  (±10 %)   {}",
+        m.youngs_modulus_pa / 1e9,
+        t.youngs_modulus_pa / 1e9,
+        mark(v.youngs_modulus)
+    );
+    println!(
+        "  ν     {:8.3}        target {:6.3}  (±0.05)   {}",
+        m.poisson_ratio,
+        t.poisson_ratio,
+        mark(v.poisson_ratio)
+    );
+    println!(
+        "  K_IC  {:8.3} MPa√m  target {:6.3}  (±25 %)   {}",
+        m.k_ic_pa_sqrt_m / 1e6,
+        t.k_ic_pa_sqrt_m / 1e6,
+        mark(v.k_ic)
+    );
+    println!(
+        "  UCS {} particles, {} steps, energy balance error {:.2} %; BTS {} particles, {} steps",
+        m.ucs.particles,
+        m.ucs.steps,
+        100.0 * m.ucs.energy_balance_error,
+        m.bts.particles,
+        m.bts.steps
+    );
+}
+
+fn round_line(r: &CalibrationRound) -> String {
+    let m = &r.measured;
+    let mat = &r.material;
+    format!(
+        "round {}: Ec {:.2} GPa, kn/ks {:.2}, Tn {:.2} kN/m, Ts {:.2} kN/m -> σc {:.2} MPa, \
+         σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m{}",
+        r.round,
+        mat.contact_modulus_pa / 1e9,
+        mat.stiffness_ratio,
+        mat.bond_normal_strength_n_per_m / 1e3,
+        mat.bond_shear_strength_n_per_m / 1e3,
+        m.ucs_pa / 1e6,
+        m.tensile_strength_pa / 1e6,
+        m.youngs_modulus_pa / 1e9,
+        m.poisson_ratio,
+        m.k_ic_pa_sqrt_m / 1e6,
+        if r.verdict.searched_met() {
+            "  (targets met)"
+        } else {
+            ""
+        }
+    )
+}
+
+fn write_check_outputs(
+    out: &Path,
+    material: &Material,
+    setup: &CheckSetup,
+    measurement: &Measurement,
+    targets: &MacroTargets,
+) -> Result<(), Error> {
+    let m = &measurement.properties;
+    let summary = serde_json::json!({
+        "material": material,
+        "setup": setup,
+        "targets": targets,
+        "verdict": Verdict::of(m, targets, &Tolerances::default()),
+        "measured": {
+            "ucs_pa": m.ucs_pa,
+            "tensile_strength_pa": m.tensile_strength_pa,
+            "youngs_modulus_pa": m.youngs_modulus_pa,
+            "poisson_ratio": m.poisson_ratio,
+            "k_ic_pa_sqrt_m": m.k_ic_pa_sqrt_m,
+            "g_ic_j_per_m2": m.g_ic_j_per_m2,
+        },
+        "ucs": without_curve(&m.ucs),
+        "bts": without_curve(&m.bts),
+    });
+    write_file(&out.join("check.json"), &to_json(&summary))?;
+    write_csv(
+        &out.join("ucs_curve.csv"),
+        &[
+            "axial_strain",
+            "axial_stress_pa",
+            "lateral_strain",
+            "broken_bonds",
+            "energy_balance_error",
+        ],
+        m.ucs.curve.iter().map(|q| {
+            vec![
+                q.axial_strain,
+                q.axial_stress_pa,
+                q.lateral_strain,
+                q.broken_bonds as f64,
+                q.energy_balance_error,
+            ]
+        }),
+    )?;
+    write_csv(
+        &out.join("bts_curve.csv"),
+        &[
+            "displacement_m",
+            "force_n_per_m",
+            "indirect_tensile_stress_pa",
+            "broken_bonds",
+        ],
+        m.bts.curve.iter().map(|q| {
+            vec![
+                q.displacement_m,
+                q.force_n_per_m,
+                q.indirect_tensile_stress_pa,
+                q.broken_bonds as f64,
+            ]
+        }),
+    )?;
+    let ucs_points: Vec<(f64, f64)> = m
+        .ucs
+        .curve
+        .iter()
+        .map(|q| (100.0 * q.axial_strain, q.axial_stress_pa / 1e6))
+        .collect();
+    let lateral_points: Vec<(f64, f64)> = m
+        .ucs
+        .curve
+        .iter()
+        .map(|q| (-100.0 * q.lateral_strain, q.axial_stress_pa / 1e6))
+        .collect();
+    let bts_points: Vec<(f64, f64)> = m
+        .bts
+        .curve
+        .iter()
+        .map(|q| (1e3 * q.displacement_m, q.indirect_tensile_stress_pa / 1e6))
+        .collect();
+    for ext in ["svg", "png"] {
+        picture::plot_curves(
+            &out.join(format!("ucs_stress_strain.{ext}")),
+            "UCS: axial stress vs strain",
+            "strain (%) — axial right, lateral left",
+            "axial stress (MPa)",
+            &[("axial", &ucs_points), ("lateral", &lateral_points)],
+        )?;
+        picture::plot_curves(
+            &out.join(format!("bts_force.{ext}")),
+            "BTS: 2F/(πDL) vs jaw approach",
+            "jaw approach (mm)",
+            "indirect tensile stress (MPa)",
+            &[("BTS", &bts_points)],
+        )?;
+        picture::render_specimen(
+            &out.join(format!("ucs_broken.{ext}")),
+            &measurement.ucs_sim,
+            None,
+        )?;
+        picture::render_specimen(
+            &out.join(format!("bts_broken.{ext}")),
+            &measurement.bts_sim,
+            None,
+        )?;
+    }
+    vtk::write_vtp(&out.join("ucs_particles.vtp"), &measurement.ucs_sim)?;
+    vtk::write_breaks_vtp(&out.join("ucs_breaks.vtp"), &measurement.ucs_sim)?;
+    vtk::write_vtp(&out.join("bts_particles.vtp"), &measurement.bts_sim)?;
+    vtk::write_breaks_vtp(&out.join("bts_breaks.vtp"), &measurement.bts_sim)?;
+    Ok(())
+}
+
+/// A result as JSON without its (long) curve, which goes to CSV.
+fn without_curve<T: serde::Serialize>(result: &T) -> serde_json::Value {
+    let mut v = serde_json::to_value(result).expect("results serialize");
+    if let Some(obj) = v.as_object_mut() {
+        obj.remove("curve");
+    }
+    v
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string_pretty(value).expect("results serialize")
+}
+
+fn write_file(path: &Path, text: &str) -> Result<(), Error> {
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+/// Writes a file that must not exist yet (user files are never overwritten).
+fn write_new(path: &Path, text: &str) -> Result<(), Error> {
+    refuse_overwrite(path)?;
+    write_file(path, text)
+}
+
+fn refuse_overwrite(path: &Path) -> Result<(), Error> {
+    if path.exists() {
+        return Err(Error::invalid(
+            "output",
+            path.display(),
+            "a path that does not exist yet (rockcut never overwrites a file you have)",
+        ));
+    }
+    Ok(())
+}
+
+fn spinner(message: &str) -> ProgressBar {
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
+            .expect("valid template"),
+    );
+    bar.set_message(message.to_string());
+    bar.enable_steady_tick(Duration::from_millis(200));
+    bar
+}
+
+fn with_spinner<T>(message: &str, f: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
+    let bar = spinner(message);
+    let result = f();
+    bar.finish_and_clear();
+    result
+}

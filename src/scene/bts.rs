@@ -2,17 +2,17 @@
 //! method: jaws that conform to the disk over a small arc, so the load is not carried by the
 //! one or two grains a flat platen would touch); `σt = 2F / (π D L)` at peak.
 
+use super::failing;
 use super::toughness::{EnergySample, Toughness, count_modes, fracture_toughness};
 use super::ucs::UcsParams;
-use super::failing;
-use crate::math::Vec2;
-use crate::wall::Wall;
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result};
 use crate::material::Material;
+use crate::math::Vec2;
 use crate::math::{DEPTH_M, Real};
 use crate::sim::Simulation;
 use crate::specimen::{Shape, Specimen};
+use crate::wall::Wall;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -75,7 +75,12 @@ pub fn run_bts(
     loop {
         let mut force = 0.0;
         for _ in 0..params.record_every_steps {
-            drive_jaws(&mut sim, &jaws, params.platen_speed_m_per_s, params.ramp_steps);
+            drive_jaws(
+                &mut sim,
+                &jaws,
+                params.platen_speed_m_per_s,
+                params.ramp_steps,
+            );
             sim.step()?;
             force += jaw_force(&sim, &jaws);
         }
@@ -164,7 +169,9 @@ fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> R
     };
     for (sign, name) in [(-1.0, "bottom jaw"), (1.0, "top jaw")] {
         for k in 0..JAW_SEGMENTS {
-            let angle = |k: usize| -JAW_HALF_ARC_RAD + 2.0 * JAW_HALF_ARC_RAD * k as Real / JAW_SEGMENTS as Real;
+            let angle = |k: usize| {
+                -JAW_HALF_ARC_RAD + 2.0 * JAW_HALF_ARC_RAD * k as Real / JAW_SEGMENTS as Real
+            };
             let point = |a: Real| centre + Vec2::new(reach * a.sin(), sign * reach * a.cos());
             let wall = Wall::new(name, point(angle(k)), point(angle(k + 1)), kn, ks, 0.0);
             let id = sim.add_wall(wall)?;
@@ -191,7 +198,12 @@ fn drive_jaws(sim: &mut Simulation, jaws: &Jaws, speed: Real, ramp_steps: u64) {
 
 /// Mean vertical force of the two jaws (N per m depth).
 fn jaw_force(sim: &Simulation, jaws: &Jaws) -> Real {
-    let sum = |ids: &[usize]| ids.iter().map(|&w| sim.walls[w].force.y).sum::<Real>().abs();
+    let sum = |ids: &[usize]| {
+        ids.iter()
+            .map(|&w| sim.walls[w].force.y)
+            .sum::<Real>()
+            .abs()
+    };
     0.5 * (sum(&jaws.bottom) + sum(&jaws.top))
 }
 

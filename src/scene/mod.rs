@@ -47,7 +47,12 @@ pub(crate) fn add_platens(
 
 /// Sets the platens to close at `speed` each (m/s), ramped up linearly over the first
 /// `ramp_steps` steps so the specimen is not shocked.
-pub(crate) fn drive_platens(sim: &mut Simulation, platens: (usize, usize), speed: Real, ramp_steps: u64) {
+pub(crate) fn drive_platens(
+    sim: &mut Simulation,
+    platens: (usize, usize),
+    speed: Real,
+    ramp_steps: u64,
+) {
     let ramp = ((sim.step_count() + 1) as Real / ramp_steps.max(1) as Real).min(1.0);
     sim.walls[platens.0].velocity = Vec2::new(0.0, speed * ramp);
     sim.walls[platens.1].velocity = Vec2::new(0.0, -speed * ramp);

@@ -3,7 +3,7 @@
 //! the energy-balance fracture toughness.
 
 use super::toughness::{EnergySample, Toughness, fracture_toughness};
-use super::{add_platens, failing, drive_platens, platen_force, platen_gap, slope};
+use super::{add_platens, drive_platens, failing, platen_force, platen_gap, slope};
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -137,9 +137,17 @@ pub fn run_ucs(
     let p = &sim.particles;
     let band = 2.0 * material.radius_max_m;
     let x_min = p.pos.iter().map(|c| c.x).fold(Real::INFINITY, Real::min);
-    let x_max = p.pos.iter().map(|c| c.x).fold(Real::NEG_INFINITY, Real::max);
-    let left: Vec<usize> = (0..p.len()).filter(|&k| p.pos[k].x < x_min + band).collect();
-    let right: Vec<usize> = (0..p.len()).filter(|&k| p.pos[k].x > x_max - band).collect();
+    let x_max = p
+        .pos
+        .iter()
+        .map(|c| c.x)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let left: Vec<usize> = (0..p.len())
+        .filter(|&k| p.pos[k].x < x_min + band)
+        .collect();
+    let right: Vec<usize> = (0..p.len())
+        .filter(|&k| p.pos[k].x > x_max - band)
+        .collect();
     let mean_x = |sim: &Simulation, ids: &[usize]| {
         ids.iter().map(|&k| sim.particles.pos[k].x).sum::<Real>() / ids.len() as Real
     };
@@ -154,7 +162,12 @@ pub fn run_ucs(
     loop {
         let mut force = 0.0;
         for _ in 0..params.record_every_steps {
-            drive_platens(&mut sim, platens, params.platen_speed_m_per_s, params.ramp_steps);
+            drive_platens(
+                &mut sim,
+                platens,
+                params.platen_speed_m_per_s,
+                params.ramp_steps,
+            );
             sim.step()?;
             force += platen_force(&sim, platens);
         }
@@ -196,8 +209,13 @@ pub fn run_ucs(
             .collect()
     };
     let linear = in_range(0.4, 0.6);
-    let youngs = slope(&linear.iter().map(|q| (q.axial_strain, q.axial_stress_pa)).collect::<Vec<_>>())
-        .ok_or_else(|| Error::NoResult("UCS: too few points to fit E".into()))?;
+    let youngs = slope(
+        &linear
+            .iter()
+            .map(|q| (q.axial_strain, q.axial_stress_pa))
+            .collect::<Vec<_>>(),
+    )
+    .ok_or_else(|| Error::NoResult("UCS: too few points to fit E".into()))?;
     let tangent_poisson = slope(
         &linear
             .iter()
