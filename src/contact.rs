@@ -95,6 +95,8 @@ pub struct PairKinematics {
     pub overlap: Real,
     /// Tangential velocity of the second body's contact point relative to the first's (m/s).
     pub tangential_velocity: Real,
+    /// Normal velocity of the second body relative to the first, separation positive (m/s).
+    pub normal_velocity: Real,
 }
 
 /// What a contact contributes in one step.
@@ -116,8 +118,10 @@ pub struct ContactOutcome {
 /// Updates one contact over a step of length `dt` and returns its forces and energies.
 ///
 /// The normal force is total (`kn · overlap`), the shear force incremental, so slip history is
-/// kept. Energies are exact for linear springs: the slip loss is the elastic energy the Coulomb
-/// cap removes, and a break releases the bond's stored energy beyond what the unbonded contact keeps.
+/// kept. When a cap (Coulomb slip, no tension after a break) replaces the elastic trial force
+/// `F_t` by `F`, the energy lost is what the step's trapezoidal work and the springs' stored
+/// energy leave over: `½ (F_old + F)(F_t − F) / k` per spring, `F_old` the force of the previous
+/// step. That is exact for the discrete scheme, so the ledger closes to the integrator's error.
 #[inline]
 pub fn update_contact(
     law: &ContactLaw,
@@ -127,54 +131,58 @@ pub fn update_contact(
     dt: Real,
 ) -> ContactOutcome {
     let intact = *bond == BondState::Intact;
+    let fs_old = *shear_force;
+    let fs_trial = fs_old - law.ks * kin.tangential_velocity * dt;
     if !intact && kin.overlap <= 0.0 {
-        let released = 0.5 * *shear_force * *shear_force / law.ks;
+        // The contact opened: its shear spring lets go.
         *shear_force = 0.0;
         return ContactOutcome {
-            friction_loss: released,
+            friction_loss: 0.5 * fs_old * fs_trial / law.ks,
             ..Default::default()
         };
     }
-    let mut fn_ = law.kn * kin.overlap;
-    let mut fs = *shear_force - law.ks * kin.tangential_velocity * dt;
+    let fn_trial = law.kn * kin.overlap;
     let elastic = |fn_: Real, fs: Real| 0.5 * fn_ * fn_ / law.kn + 0.5 * fs * fs / law.ks;
 
     let mut broke = None;
     if intact {
-        if -fn_ >= law.tensile_strength {
+        if -fn_trial >= law.tensile_strength {
             broke = Some(BreakMode::Tension);
-        } else if fs.abs() >= law.shear_strength {
+        } else if fs_trial.abs() >= law.shear_strength {
             broke = Some(BreakMode::Shear);
         }
         if broke.is_none() {
-            *shear_force = fs;
+            *shear_force = fs_trial;
             return ContactOutcome {
-                normal_force: fn_,
-                shear_force: fs,
-                strain_energy: elastic(fn_, fs),
+                normal_force: fn_trial,
+                shear_force: fs_trial,
+                strain_energy: elastic(fn_trial, fs_trial),
                 ..Default::default()
             };
         }
         *bond = BondState::Broken;
     }
-    let before = elastic(fn_, fs);
-    fn_ = fn_.max(0.0);
+    let fn_ = fn_trial.max(0.0);
     let limit = law.friction * fn_;
-    if fs.abs() > limit {
-        fs = limit.copysign(fs);
-    }
-    let after = elastic(fn_, fs);
-    let (mut friction_loss, mut break_loss) = (0.0, 0.0);
-    if broke.is_some() {
-        break_loss = before - after;
+    let fs = if fs_trial.abs() > limit {
+        limit.copysign(fs_trial)
     } else {
-        friction_loss = before - after;
-    }
+        fs_trial
+    };
+    // Previous normal force: the overlap one drift ago, from the normal velocity.
+    let fn_old = law.kn * (kin.overlap + kin.normal_velocity * dt);
+    let loss = 0.5 * (fn_old + fn_) * (fn_trial - fn_) / law.kn
+        + 0.5 * (fs_old + fs) * (fs_trial - fs) / law.ks;
+    let (friction_loss, break_loss) = if broke.is_some() {
+        (0.0, loss)
+    } else {
+        (loss, 0.0)
+    };
     *shear_force = fs;
     ContactOutcome {
         normal_force: fn_,
         shear_force: fs,
-        strain_energy: after,
+        strain_energy: elastic(fn_, fs),
         friction_loss,
         break_loss,
         broke,
@@ -202,5 +210,6 @@ pub fn pair_kinematics(
         normal,
         overlap: ri + rj - dist,
         tangential_velocity: (vj - vi).dot(&t) - wj * rj - wi * ri,
+        normal_velocity: (vj - vi).dot(&normal),
     }
 }

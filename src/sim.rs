@@ -126,7 +126,9 @@ struct ContactSums {
 #[derive(Default)]
 struct ParticleSums {
     kinetic: Real,
+    /// Damping work of the kick up to the synchronised time, and after it.
     damping: Real,
+    damping_after: Real,
     max_speed: Real,
     max_drift: Real,
     non_finite: bool,
@@ -171,6 +173,8 @@ pub struct Simulation {
     wall_reference: Vec<Vec2>,
     /// Work done by particles with prescribed motion so far (J per m depth).
     driven_work: Real,
+    /// Damping work of all kicks up to the previous one, complete (J per m depth).
+    damping_before: Real,
     /// The next step re-baselines the ledger's initial energy (set when radii change).
     rebase_energy: bool,
     /// Set once the run has diverged; every later step fails with it.
@@ -256,6 +260,7 @@ impl Simulation {
             max_particle_drift: 0.0,
             max_wall_drift: 0.0,
             driven_work: 0.0,
+            damping_before: 0.0,
             rebase_energy: false,
             diverged: None,
             particles,
@@ -553,7 +558,9 @@ impl Simulation {
         l.friction += contact.friction + wall.friction;
         l.bond_break += contact.bond_break;
         l.kinetic = moved.kinetic;
-        l.damping += moved.damping;
+        // The ledger is at the synchronised time: this kick's second half is booked next step.
+        l.damping = self.damping_before + moved.damping;
+        self.damping_before = l.damping + moved.damping_after;
         l.boundary_work = self.driven_work + self.walls.iter().map(|w| w.work).sum::<Real>();
         if self.step == 0 || self.rebase_energy {
             // Energy that entered without boundary work (initial state, changed radii).
@@ -723,7 +730,10 @@ impl Simulation {
                     let w_new = w_old + (m + md) * (dt / inertia[id]);
                     let v_mid = 0.5 * (v_old + v_new);
                     let w_mid = 0.5 * (w_old + w_new);
-                    sums.damping -= (fd.dot(&v_mid) + md * w_mid) * dt;
+                    // Damping work of the kick's halves, before and after the synchronised time.
+                    sums.damping -= (fd.dot(&(v_old + v_mid)) + md * (w_old + w_mid)) * 0.25 * dt;
+                    sums.damping_after -=
+                        (fd.dot(&(v_mid + v_new)) + md * (w_mid + w_new)) * 0.25 * dt;
                     sums.kinetic +=
                         0.5 * (mass[id] * v_mid.norm_squared() + inertia[id] * w_mid * w_mid);
                     vel[k] = v_new;
@@ -742,6 +752,7 @@ impl Simulation {
         for c in chunks {
             total.kinetic += c.kinetic;
             total.damping += c.damping;
+            total.damping_after += c.damping_after;
             total.max_speed = total.max_speed.max(c.max_speed);
             total.max_drift = total.max_drift.max(c.max_drift);
             total.non_finite |= c.non_finite;

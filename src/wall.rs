@@ -74,6 +74,7 @@ impl Wall {
             normal,
             overlap: r - dist,
             tangential_velocity: (v - self.velocity).dot(&perp(normal)) - w * r,
+            normal_velocity: (v - self.velocity).dot(&normal),
         }
     }
 

@@ -66,9 +66,9 @@ fn bond_breaks_in_tension_at_the_first_step_reaching_tn() {
 #[test]
 fn bond_breaks_in_shear_at_ts_then_slips_at_mu_fn() {
     let m = material();
-    let squeeze = 0.2 * m.bond_normal_strength_n_per_m / m.kn(); // compressed, so friction acts
+    // Sheared while slowly squeezed (bonds start stress-free), so friction acts after the break.
     let v = 1e-3;
-    let mut sim = pair(squeeze, Vec2::new(0.0, v));
+    let mut sim = pair(0.0, Vec2::new(-0.2 * v, v));
     let ks = m.ks();
     let mut previous_shear = 0.0_f64;
     let mut broke_at = None;

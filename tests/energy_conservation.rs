@@ -188,7 +188,11 @@ fn time_step_above_critical_reports_divergence() {
         match sim.step() {
             Ok(()) => {
                 let p = &sim.particles;
-                let finite = p.pos.iter().chain(&p.vel).all(|v| v.x.is_finite() && v.y.is_finite())
+                let finite = p
+                    .pos
+                    .iter()
+                    .chain(&p.vel)
+                    .all(|v| v.x.is_finite() && v.y.is_finite())
                     && p.spin.iter().all(|w| w.is_finite())
                     && sim.ledger.kinetic.is_finite()
                     && sim.ledger.strain.is_finite();
@@ -224,4 +228,56 @@ fn time_step_above_critical_reports_divergence() {
     );
     // Once diverged, every later step fails too.
     assert!(matches!(sim.step(), Err(Error::Diverged { .. })));
+}
+
+/// Largest relative balance error over a fixed physical time of a damped 3-disk chain (one end
+/// disk held fixed) run at `fraction` of the default time step.
+fn damped_chain_balance_error(fraction: f64) -> f64 {
+    let material = unbreakable_material();
+    let pos: Vec<Vec2> = (0..3).map(|k| Vec2::new(k as f64 * 2.0 * R, 0.0)).collect();
+    let bonds = [(0, 1), (1, 2)];
+    let config = SimConfig::default(); // local damping 0.7
+    let probe = Simulation::new(
+        &material,
+        pos.clone(),
+        vec![R; 3],
+        &bonds,
+        vec![],
+        config.clone(),
+    )
+    .unwrap();
+    let dt = fraction * probe.dt();
+    let config = SimConfig {
+        timestep_s: Some(dt),
+        ..config
+    };
+    let mut sim = Simulation::new(&material, pos, vec![R; 3], &bonds, vec![], config).unwrap();
+    sim.particles.fixed[0] = true;
+    sim.particles.vel[1] = Vec2::new(0.01, 0.003);
+    sim.particles.vel[2] = Vec2::new(-0.004, 0.01);
+    let mut worst: f64 = 0.0;
+    for _ in 0..(2000.0 / fraction) as usize {
+        sim.step().unwrap();
+        worst = worst.max(sim.ledger.relative_balance_error());
+    }
+    println!(
+        "damped chain at {fraction} × dt ({dt:.3e} s): worst relative balance error {worst:.4e}, \
+         damping {:.4e} J/m, kinetic left {:.3e} J/m",
+        sim.ledger.damping, sim.ledger.kinetic
+    );
+    worst
+}
+
+/// The ledger documents its balance as holding "up to the integrator's O(Δt²) error"; with
+/// local damping that must hold too: halving Δt quarters the balance error.
+#[test]
+fn damped_balance_error_is_second_order() {
+    let coarse = damped_chain_balance_error(1.0);
+    let fine = damped_chain_balance_error(0.5);
+    let ratio = coarse / fine;
+    println!("balance error ratio for Δt → Δt/2: {ratio:.3} (second order: ≈ 4)");
+    assert!(
+        (2.5..6.0).contains(&ratio),
+        "halving Δt changed the damped balance error by {ratio:.3}, expected 2.5–6"
+    );
 }

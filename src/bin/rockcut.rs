@@ -222,7 +222,7 @@ fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
         &setup.test,
         args.rounds,
         &mut |r: &CalibrationRound| {
-            spinner.println(round_line(r));
+            spinner.suspend(|| println!("{}", round_line(r)));
             spinner.set_message(format!("calibrating: round {}", r.round + 1));
         },
     )?;
