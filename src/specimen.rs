@@ -20,6 +20,12 @@ use std::path::Path;
 /// Format version written into specimen files.
 const SPECIMEN_VERSION: u32 = 1;
 
+/// Particles with fewer contacts are floaters and removed. Two, not PFC's three: every contact
+/// becomes a bond that carries normal and shear force, so two bonds hold a disk (three are
+/// needed only where contacts are frictional and cannot pull); removing down to the 3-core of a
+/// packing this close to isostatic took out 8–10 % of the disks and raised the porosity to 0.23.
+const MIN_CONTACTS: u32 = 2;
+
 /// Contact modulus used while packing (Pa); the specimen's own stiffness applies once bonded.
 const PACKING_MODULUS_PA: Real = 30.0e9;
 
@@ -133,7 +139,7 @@ impl Specimen {
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
         grow_to_porosity(&mut sim, &radii, START_SCALE)?;
-        eliminate_floaters(&mut sim, 3);
+        eliminate_floaters(&mut sim, MIN_CONTACTS);
 
         if let Shape::Disk { diameter_m } = params.shape {
             let r_disk = 0.5 * diameter_m;
@@ -147,8 +153,7 @@ impl Specimen {
             sim.remove_walls();
             sim.retain_particles(&keep);
             sim.refresh_contacts();
-            // On the cut surface, loose particles (fewer than 2 contacts) go; no cycling.
-            eliminate_floaters(&mut sim, 2);
+            eliminate_floaters(&mut sim, MIN_CONTACTS);
         }
         sim.bond_contacts();
         let bonds: Vec<(u32, u32)> = sim

@@ -2,9 +2,9 @@
 //! method: jaws that conform to the disk over a small arc, so the load is not carried by the
 //! one or two grains a flat platen would touch); `σt = 2F / (π D L)` at peak.
 
-use super::failing;
-use super::toughness::{EnergySample, Toughness, count_modes, fracture_toughness};
+use super::toughness::{Toughness, count_modes, fracture_toughness};
 use super::ucs::UcsParams;
+use super::{Loader, load_to_failure};
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result};
 use crate::material::Material;
@@ -66,54 +66,31 @@ pub fn run_bts(
     let jaws = add_curved_jaws(&mut sim, material, 0.5 * diameter_m)?;
     sim.refresh_contacts();
     sim.recompute_timestep();
-    let gap0 = jaw_gap(&sim, &jaws);
-    // Broken bonds in one crack along the loaded diameter.
-    let crack_across = (diameter_m / specimen.mean_diameter()) as usize;
     let mut curve = Vec::new();
-    let mut energy = Vec::new();
-    let (mut peak, mut peak_index) = (0.0, 0);
-    loop {
-        let mut force = 0.0;
-        for _ in 0..params.record_every_steps {
-            drive_jaws(
-                &mut sim,
-                &jaws,
-                params.platen_speed_m_per_s,
-                params.ramp_steps,
-            );
-            sim.step()?;
-            force += jaw_force(&sim, &jaws);
-        }
-        let force = force / params.record_every_steps as Real;
-        let point = BtsPoint {
-            displacement_m: gap0 - jaw_gap(&sim, &jaws),
-            force_n_per_m: force,
-            indirect_tensile_stress_pa: 2.0 * force / (PI * diameter_m * DEPTH_M),
-            broken_bonds: sim.breaks.len(),
-        };
-        on_point(&point);
-        energy.push(EnergySample::of(&sim));
-        curve.push(point);
-        if force > peak {
-            peak = force;
-            peak_index = curve.len() - 1;
-        }
-        if failing(
-            &sim,
-            peak,
-            force,
-            params.stop_fraction_of_peak,
-            crack_across,
-        ) {
-            break;
-        }
-        if point.displacement_m > params.max_axial_strain * diameter_m {
-            return Err(Error::NoResult(format!(
-                "BTS: no peak before a platen approach of {} × D",
-                params.max_axial_strain
-            )));
-        }
-    }
+    let history = load_to_failure(
+        &mut sim,
+        &jaws,
+        params,
+        // Broken bonds in one crack along the loaded diameter.
+        (diameter_m / specimen.mean_diameter()) as usize,
+        params.max_axial_strain * diameter_m,
+        &mut |sim, record| {
+            let point = BtsPoint {
+                displacement_m: record.approach_m,
+                force_n_per_m: record.force_n_per_m,
+                indirect_tensile_stress_pa: 2.0 * record.force_n_per_m
+                    / (PI * diameter_m * DEPTH_M),
+                broken_bonds: sim.breaks.len(),
+            };
+            on_point(&point);
+            curve.push(point);
+        },
+    )?;
+    let (energy, peak_index, peak) = (
+        history.energy,
+        history.peak_index,
+        history.peak_force_n_per_m,
+    );
     let toughness = fracture_toughness(
         &energy,
         peak_index,
@@ -142,16 +119,10 @@ const JAW_HALF_ARC_RAD: Real = 7.5 * PI / 180.0;
 /// Straight segments per jaw.
 const JAW_SEGMENTS: usize = 8;
 
-/// The segments of the lower and upper jaw.
-struct Jaws {
-    bottom: Vec<usize>,
-    top: Vec<usize>,
-}
-
 /// Two frictionless jaws that fit the disk of `radius` (centred on the specimen's centroid of
 /// particles) over ±`JAW_HALF_ARC_RAD` around the vertical axis, just touching its outermost
 /// particles.
-fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> Result<Jaws> {
+fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> Result<Loader> {
     let p = &sim.particles;
     let centre = p.pos.iter().fold(Vec2::zeros(), |a, c| a + c) / p.len().max(1) as Real;
     // Jaw arc radius: the farthest particle surface from the centre, so the jaws start in contact.
@@ -163,7 +134,7 @@ fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> R
         .fold(0.0, Real::max)
         .max(0.5 * radius);
     let (kn, ks) = (material.kn(), material.ks());
-    let mut jaws = Jaws {
+    let mut jaws = Loader {
         bottom: Vec::new(),
         top: Vec::new(),
     };
@@ -183,31 +154,4 @@ fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> R
         }
     }
     Ok(jaws)
-}
-
-/// Closes the jaws at `speed` each (m/s), ramped up over `ramp_steps`.
-fn drive_jaws(sim: &mut Simulation, jaws: &Jaws, speed: Real, ramp_steps: u64) {
-    let ramp = ((sim.step_count() + 1) as Real / ramp_steps.max(1) as Real).min(1.0);
-    for &w in &jaws.bottom {
-        sim.walls[w].velocity = Vec2::new(0.0, speed * ramp);
-    }
-    for &w in &jaws.top {
-        sim.walls[w].velocity = Vec2::new(0.0, -speed * ramp);
-    }
-}
-
-/// Mean vertical force of the two jaws (N per m depth).
-fn jaw_force(sim: &Simulation, jaws: &Jaws) -> Real {
-    let sum = |ids: &[usize]| {
-        ids.iter()
-            .map(|&w| sim.walls[w].force.y)
-            .sum::<Real>()
-            .abs()
-    };
-    0.5 * (sum(&jaws.bottom) + sum(&jaws.top))
-}
-
-/// Vertical distance between the jaws' first segments (m).
-fn jaw_gap(sim: &Simulation, jaws: &Jaws) -> Real {
-    sim.walls[jaws.top[0]].a.y - sim.walls[jaws.bottom[0]].a.y
 }

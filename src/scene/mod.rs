@@ -5,18 +5,21 @@ pub mod bts;
 pub mod toughness;
 pub mod ucs;
 
+use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
 use crate::sim::Simulation;
 use crate::wall::Wall;
+use toughness::EnergySample;
+use ucs::UcsParams;
 
 /// Adds a frictionless platen below and one above the specimen, touching its extreme particles,
-/// each `overhang` wider than the specimen on both sides. Returns (bottom, top) wall indices.
+/// each `overhang` wider than the specimen on both sides.
 pub(crate) fn add_platens(
     sim: &mut Simulation,
     material: &Material,
     overhang: Real,
-) -> crate::Result<(usize, usize)> {
+) -> Result<Loader> {
     let p = &sim.particles;
     let mut lo = Vec2::repeat(Real::INFINITY);
     let mut hi = Vec2::repeat(Real::NEG_INFINITY);
@@ -42,30 +45,112 @@ pub(crate) fn add_platens(
         ks,
         0.0,
     ))?;
-    Ok((bottom, top))
+    Ok(Loader {
+        bottom: vec![bottom],
+        top: vec![top],
+    })
 }
 
-/// Sets the platens to close at `speed` each (m/s), ramped up linearly over the first
-/// `ramp_steps` steps so the specimen is not shocked.
-pub(crate) fn drive_platens(
+/// Two groups of walls that close on a specimen: a platen each (UCS) or a curved jaw each (BTS).
+pub(crate) struct Loader {
+    pub bottom: Vec<usize>,
+    pub top: Vec<usize>,
+}
+
+impl Loader {
+    /// Closes at `speed` each (m/s), ramped up linearly over the first `ramp_steps` steps so the
+    /// specimen is not shocked.
+    fn drive(&self, sim: &mut Simulation, speed: Real, ramp_steps: u64) {
+        let ramp = ((sim.step_count() + 1) as Real / ramp_steps.max(1) as Real).min(1.0);
+        for &w in &self.bottom {
+            sim.walls[w].velocity = Vec2::new(0.0, speed * ramp);
+        }
+        for &w in &self.top {
+            sim.walls[w].velocity = Vec2::new(0.0, -speed * ramp);
+        }
+    }
+
+    /// Mean vertical force of the two sides on the specimen (N per m depth).
+    fn force(&self, sim: &Simulation) -> Real {
+        let sum = |ids: &[usize]| {
+            ids.iter()
+                .map(|&w| sim.walls[w].force.y)
+                .sum::<Real>()
+                .abs()
+        };
+        0.5 * (sum(&self.bottom) + sum(&self.top))
+    }
+
+    /// Vertical distance between the two sides (m).
+    pub(crate) fn gap(&self, sim: &Simulation) -> Real {
+        sim.walls[self.top[0]].a.y - sim.walls[self.bottom[0]].a.y
+    }
+}
+
+/// One record of a loading run: the load averaged over the record's steps.
+pub(crate) struct Record {
+    pub force_n_per_m: Real,
+    /// Closure of the loader since the start (m).
+    pub approach_m: Real,
+}
+
+/// What a loading run keeps besides the scene's own curve.
+pub(crate) struct LoadHistory {
+    pub energy: Vec<EnergySample>,
+    pub peak_force_n_per_m: Real,
+    pub peak_index: usize,
+}
+
+/// Closes `loader` on the specimen until the load has dropped below the stop fraction of its
+/// peak after at least `min_broken` bonds broke (about one crack across the specimen, so local
+/// crushing at the first contacts is not taken for the peak), or fails once the approach passes
+/// `max_approach_m`. `on_record` sees the simulation and each record (every
+/// `record_every_steps` steps).
+pub(crate) fn load_to_failure(
     sim: &mut Simulation,
-    platens: (usize, usize),
-    speed: Real,
-    ramp_steps: u64,
-) {
-    let ramp = ((sim.step_count() + 1) as Real / ramp_steps.max(1) as Real).min(1.0);
-    sim.walls[platens.0].velocity = Vec2::new(0.0, speed * ramp);
-    sim.walls[platens.1].velocity = Vec2::new(0.0, -speed * ramp);
-}
-
-/// Vertical gap between the two platens (m).
-pub(crate) fn platen_gap(sim: &Simulation, platens: (usize, usize)) -> Real {
-    sim.walls[platens.1].a.y - sim.walls[platens.0].a.y
-}
-
-/// Mean vertical force of the two platens on the specimen (N per m depth).
-pub(crate) fn platen_force(sim: &Simulation, platens: (usize, usize)) -> Real {
-    0.5 * (sim.walls[platens.0].force.y.abs() + sim.walls[platens.1].force.y.abs())
+    loader: &Loader,
+    params: &UcsParams,
+    min_broken: usize,
+    max_approach_m: Real,
+    on_record: &mut dyn FnMut(&Simulation, &Record),
+) -> Result<LoadHistory> {
+    let gap0 = loader.gap(sim);
+    let mut history = LoadHistory {
+        energy: Vec::new(),
+        peak_force_n_per_m: 0.0,
+        peak_index: 0,
+    };
+    loop {
+        let mut force = 0.0;
+        for _ in 0..params.record_every_steps {
+            loader.drive(sim, params.platen_speed_m_per_s, params.ramp_steps);
+            sim.step()?;
+            force += loader.force(sim);
+        }
+        let record = Record {
+            force_n_per_m: force / params.record_every_steps as Real,
+            approach_m: gap0 - loader.gap(sim),
+        };
+        on_record(sim, &record);
+        history.energy.push(EnergySample::of(sim));
+        if record.force_n_per_m > history.peak_force_n_per_m {
+            history.peak_force_n_per_m = record.force_n_per_m;
+            history.peak_index = history.energy.len() - 1;
+        }
+        let peak = history.peak_force_n_per_m;
+        if record.force_n_per_m < params.stop_fraction_of_peak * peak
+            && sim.breaks.len() >= min_broken.max(10)
+        {
+            return Ok(history);
+        }
+        if record.approach_m > max_approach_m {
+            return Err(Error::NoResult(format!(
+                "no failure before a loader approach of {max_approach_m:.3e} m (load still \
+                 {:.3e} N/m, peak {peak:.3e} N/m)",
+                record.force_n_per_m
+            )));
+        }
+    }
 }
 
 /// Least-squares slope of y against x.
@@ -79,17 +164,4 @@ pub(crate) fn slope(points: &[(Real, Real)]) -> Option<Real> {
     let sxx: Real = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
     let sxy: Real = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     (sxx > 0.0).then(|| sxy / sxx)
-}
-
-/// True once the load has fallen below `fraction` of its peak after at least `min_broken`
-/// bonds have broken (about one crack across the specimen), so that local crushing at the
-/// first platen contacts is not taken for the peak.
-pub(crate) fn failing(
-    sim: &Simulation,
-    peak: Real,
-    load: Real,
-    fraction: Real,
-    min_broken: usize,
-) -> bool {
-    peak > 0.0 && load < fraction * peak && sim.breaks.len() >= min_broken.max(10)
 }

@@ -2,8 +2,8 @@
 //! close at constant speed. Gives σc (peak), E and ν (tangent at 50 % of peak), the curve, and
 //! the energy-balance fracture toughness.
 
-use super::toughness::{EnergySample, Toughness, fracture_toughness};
-use super::{add_platens, drive_platens, failing, platen_force, platen_gap, slope};
+use super::toughness::{Toughness, fracture_toughness};
+use super::{add_platens, load_to_failure, slope};
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -152,55 +152,31 @@ pub fn run_ucs(
         ids.iter().map(|&k| sim.particles.pos[k].x).sum::<Real>() / ids.len() as Real
     };
     let width0 = mean_x(&sim, &right) - mean_x(&sim, &left);
-    let gap0 = platen_gap(&sim, platens);
+    let height0 = platens.gap(&sim);
 
-    // Broken bonds in one crack along the specimen's height.
-    let crack_across = (height_m / specimen.mean_diameter()) as usize;
     let mut curve = Vec::new();
-    let mut energy = Vec::new();
-    let (mut peak, mut peak_index) = (0.0, 0);
-    loop {
-        let mut force = 0.0;
-        for _ in 0..params.record_every_steps {
-            drive_platens(
-                &mut sim,
-                platens,
-                params.platen_speed_m_per_s,
-                params.ramp_steps,
-            );
-            sim.step()?;
-            force += platen_force(&sim, platens);
-        }
-        let point = UcsPoint {
-            axial_strain: (gap0 - platen_gap(&sim, platens)) / gap0,
-            axial_stress_pa: force / params.record_every_steps as Real / (width_m * DEPTH_M),
-            lateral_strain: (mean_x(&sim, &right) - mean_x(&sim, &left) - width0) / width0,
-            broken_bonds: sim.breaks.len(),
-            energy_balance_error: sim.ledger.relative_balance_error(),
-        };
-        on_point(&point);
-        energy.push(EnergySample::of(&sim));
-        curve.push(point);
-        if point.axial_stress_pa > peak {
-            peak = point.axial_stress_pa;
-            peak_index = curve.len() - 1;
-        }
-        if failing(
-            &sim,
-            peak,
-            point.axial_stress_pa,
-            params.stop_fraction_of_peak,
-            crack_across,
-        ) {
-            break;
-        }
-        if point.axial_strain > params.max_axial_strain {
-            return Err(Error::NoResult(format!(
-                "UCS: no peak before axial strain {} (stress still {:.3e} Pa)",
-                params.max_axial_strain, point.axial_stress_pa
-            )));
-        }
-    }
+    let history = load_to_failure(
+        &mut sim,
+        &platens,
+        params,
+        // Broken bonds in one crack along the specimen's height.
+        (height_m / specimen.mean_diameter()) as usize,
+        params.max_axial_strain * height0,
+        &mut |sim, record| {
+            let point = UcsPoint {
+                axial_strain: record.approach_m / height0,
+                axial_stress_pa: record.force_n_per_m / (width_m * DEPTH_M),
+                lateral_strain: (mean_x(sim, &right) - mean_x(sim, &left) - width0) / width0,
+                broken_bonds: sim.breaks.len(),
+                energy_balance_error: sim.ledger.relative_balance_error(),
+            };
+            on_point(&point);
+            curve.push(point);
+        },
+    )?;
+    let peak_index = history.peak_index;
+    let peak = curve[peak_index].axial_stress_pa;
+    let energy = history.energy;
 
     let in_range = |lo: Real, hi: Real| -> Vec<&UcsPoint> {
         curve[..=peak_index]
