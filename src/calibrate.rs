@@ -2,8 +2,12 @@
 //! search its micro properties (Ec, kn/ks, Tn, Ts) for target macro properties.
 //!
 //! The search uses the model's near-separable scalings: E ∝ Ec at fixed kn/ks, ν rises with
-//! kn/ks, σt ∝ Tn, σc ∝ Ts (at fixed Tn). Each round measures, then rescales every micro
-//! property by its target ratio; a few rounds converge because the couplings are weak.
+//! kn/ks, and the strengths scale with the bond strengths. Each round measures, then rescales
+//! every micro property by its target ratio; a few rounds converge because the couplings are
+//! weak. σc and σt cannot be searched independently: in this model both are set by Tn (UCS
+//! specimens fail by tensile bond breakage, so Ts above Tn does not matter) and their ratio is
+//! about 6 whatever Ts/Tn, μ, kn/ks and loading speed (docs/calibration.md). The search therefore
+//! fits σc, E and ν, keeps the start material's Ts/Tn and μ, and reports σt and K_IC.
 
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -20,10 +24,11 @@ use std::path::Path;
 #[serde(deny_unknown_fields)]
 pub struct MacroTargets {
     pub ucs_pa: Real,
+    /// Reported against, not searched for (see the module docs).
     pub tensile_strength_pa: Real,
     pub youngs_modulus_pa: Real,
     pub poisson_ratio: Real,
-    /// Checked, not searched for: no micro property is left to tune it independently.
+    /// Reported against, not searched for (see the module docs).
     pub k_ic_pa_sqrt_m: Real,
 }
 
@@ -241,9 +246,14 @@ impl Verdict {
         }
     }
 
-    /// The four searched targets are met (K_IC is reported, not searched).
+    /// The searched targets (σc, E, ν) are met; σt and K_IC are reported, not searched.
     pub fn searched_met(&self) -> bool {
-        self.ucs && self.tensile_strength && self.youngs_modulus && self.poisson_ratio
+        self.ucs && self.youngs_modulus && self.poisson_ratio
+    }
+
+    /// Every target is met.
+    pub fn all_met(&self) -> bool {
+        self.searched_met() && self.tensile_strength && self.k_ic
     }
 }
 
@@ -256,7 +266,7 @@ pub struct CalibrationRound {
     pub verdict: Verdict,
 }
 
-/// Searches micro properties, starting from `start`, until the four searched targets are met
+/// Searches micro properties, starting from `start`, until the searched targets are met
 /// within half their tolerance (margin for seed scatter) or `max_rounds` is reached. Returns
 /// every round; the last one holds the best material.
 pub fn calibrate(
@@ -310,12 +320,13 @@ fn rescale(material: &Material, m: &MacroProperties, t: &MacroTargets) -> Materi
     let stiffness_change = ((1.0 + 1.0 / ratio) / (1.0 + 1.0 / material.stiffness_ratio)).sqrt();
     let ec = material.contact_modulus_pa * (t.youngs_modulus_pa / m.youngs_modulus_pa)
         / stiffness_change;
+    // Both bond strengths by the σc ratio, so Ts/Tn stays.
+    let strength = t.ucs_pa / m.ucs_pa;
     Material {
         contact_modulus_pa: ec,
         stiffness_ratio: ratio,
-        bond_normal_strength_n_per_m: material.bond_normal_strength_n_per_m
-            * (t.tensile_strength_pa / m.tensile_strength_pa),
-        bond_shear_strength_n_per_m: material.bond_shear_strength_n_per_m * (t.ucs_pa / m.ucs_pa),
+        bond_normal_strength_n_per_m: material.bond_normal_strength_n_per_m * strength,
+        bond_shear_strength_n_per_m: material.bond_shear_strength_n_per_m * strength,
         ..material.clone()
     }
 }

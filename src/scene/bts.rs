@@ -63,7 +63,7 @@ pub fn run_bts(
         ));
     };
     let mut sim = specimen.simulation(material, vec![], params.sim.clone())?;
-    let jaws = add_curved_jaws(&mut sim, material, 0.5 * diameter_m)?;
+    let jaws = add_curved_jaws(&mut sim, material)?;
     sim.refresh_contacts();
     sim.recompute_timestep();
     let mut curve = Vec::new();
@@ -119,26 +119,36 @@ const JAW_HALF_ARC_RAD: Real = 7.5 * PI / 180.0;
 /// Straight segments per jaw.
 const JAW_SEGMENTS: usize = 8;
 
-/// Two frictionless jaws that fit the disk of `radius` (centred on the specimen's centroid of
-/// particles) over ±`JAW_HALF_ARC_RAD` around the vertical axis, just touching its outermost
-/// particles.
-fn add_curved_jaws(sim: &mut Simulation, material: &Material, radius: Real) -> Result<Loader> {
+/// Two frictionless jaws, arcs about the disk's centroid spanning ±`JAW_HALF_ARC_RAD` around the
+/// vertical axis, each touching the outermost particle surface inside its arc.
+fn add_curved_jaws(sim: &mut Simulation, material: &Material) -> Result<Loader> {
     let p = &sim.particles;
     let centre = p.pos.iter().fold(Vec2::zeros(), |a, c| a + c) / p.len().max(1) as Real;
-    // Jaw arc radius: the farthest particle surface from the centre, so the jaws start in contact.
-    let reach = p
-        .pos
-        .iter()
-        .zip(&p.radius)
-        .map(|(c, r)| (c - centre).norm() + r)
-        .fold(0.0, Real::max)
-        .max(0.5 * radius);
+    // Arc radius of a jaw on the `side` (+1 top, −1 bottom): the farthest particle surface
+    // within the arc, plus the sagitta of one segment so the chords only touch.
+    let arc_radius = |side: Real| {
+        let touch = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .filter(|(c, r)| {
+                // Particles whose disk reaches into the arc's angular range, not only centres.
+                let d = *c - centre;
+                let reach_angle = JAW_HALF_ARC_RAD + (**r / d.norm().max(**r)).asin();
+                side * d.y > 0.0 && (d.x / (side * d.y)).atan().abs() <= reach_angle
+            })
+            .map(|(c, r)| (c - centre).norm() + r)
+            .fold(0.0, Real::max);
+        let half_segment = JAW_HALF_ARC_RAD / JAW_SEGMENTS as Real;
+        touch / half_segment.cos()
+    };
     let (kn, ks) = (material.kn(), material.ks());
     let mut jaws = Loader {
         bottom: Vec::new(),
         top: Vec::new(),
     };
-    for (sign, name) in [(-1.0, "bottom jaw"), (1.0, "top jaw")] {
+    let reaches = [arc_radius(-1.0), arc_radius(1.0)];
+    for ((sign, name), reach) in [(-1.0, "bottom jaw"), (1.0, "top jaw")].into_iter().zip(reaches) {
         for k in 0..JAW_SEGMENTS {
             let angle = |k: usize| {
                 -JAW_HALF_ARC_RAD + 2.0 * JAW_HALF_ARC_RAD * k as Real / JAW_SEGMENTS as Real
