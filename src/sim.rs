@@ -102,8 +102,8 @@ impl SimConfig {
 struct PairForce {
     /// Force on the pair's second particle; the first gets the opposite.
     on_j: Vec2,
-    moment_i: Real,
-    moment_j: Real,
+    /// Shear force; each particle's moment is `−r · shear` (the same sign for both).
+    shear: Real,
 }
 
 /// Force and moment a wall applies to one particle at the current step.
@@ -609,8 +609,7 @@ impl Simulation {
                     let o = update_contact(&law, &mut c.shear_force, &mut c.bond, &kin, dt);
                     *f = PairForce {
                         on_j: kin.normal * o.normal_force + perp(kin.normal) * o.shear_force,
-                        moment_i: -ri * o.shear_force,
-                        moment_j: -rj * o.shear_force,
+                        shear: o.shear_force,
                     };
                     add_energies(&mut sums, &o);
                     if let Some(mode) = o.broke {
@@ -677,7 +676,7 @@ impl Simulation {
         let incidence = &self.derived.incidence;
         let wall_incidence = &self.derived.wall_incidence;
         let p = &mut self.particles;
-        let (mass, inertia, fixed) = (&p.mass, &p.inertia, &p.fixed);
+        let (mass, inertia, fixed, radius) = (&p.mass, &p.inertia, &p.fixed, &p.radius);
         let reference = &self.reference_pos;
         let chunks: Vec<ParticleSums> = p
             .pos
@@ -692,17 +691,17 @@ impl Simulation {
                 for k in 0..pos.len() {
                     let id = base + k;
                     let mut f = Vec2::zeros();
-                    let mut m = 0.0;
+                    let mut shear = 0.0;
                     for &e in incidence.of(id) {
                         let pf = &pair_forces[(e >> 1) as usize];
                         if e & 1 == 1 {
                             f += pf.on_j;
-                            m += pf.moment_j;
                         } else {
                             f -= pf.on_j;
-                            m += pf.moment_i;
                         }
+                        shear += pf.shear;
                     }
+                    let mut m = -radius[id] * shear;
                     for &e in wall_incidence.of(id) {
                         let wf = &wall_forces[(e >> 1) as usize];
                         f += wf.on_particle;

@@ -362,12 +362,12 @@ fn print_table(name: &str, m: &MacroProperties, t: &MacroTargets) {
         mark(v.k_ic)
     );
     println!(
-        "  UCS {} particles, {} steps, energy balance error {:.2} %; BTS {} particles, {} steps",
-        m.ucs.particles,
-        m.ucs.steps,
-        100.0 * m.ucs.energy_balance_error,
-        m.bts.particles,
-        m.bts.steps
+        "  all Table 1 targets met: {}",
+        if v.all_met() { "yes" } else { "no" }
+    );
+    println!(
+        "  UCS {} particles, {} steps, relative energy balance error {:.1e}; BTS {} particles, {} steps",
+        m.ucs.particles, m.ucs.steps, m.ucs.energy_balance_error, m.bts.particles, m.bts.steps
     );
 }
 

@@ -148,7 +148,10 @@ fn add_curved_jaws(sim: &mut Simulation, material: &Material) -> Result<Loader> 
         top: Vec::new(),
     };
     let reaches = [arc_radius(-1.0), arc_radius(1.0)];
-    for ((sign, name), reach) in [(-1.0, "bottom jaw"), (1.0, "top jaw")].into_iter().zip(reaches) {
+    for ((sign, name), reach) in [(-1.0, "bottom jaw"), (1.0, "top jaw")]
+        .into_iter()
+        .zip(reaches)
+    {
         for k in 0..JAW_SEGMENTS {
             let angle = |k: usize| {
                 -JAW_HALF_ARC_RAD + 2.0 * JAW_HALF_ARC_RAD * k as Real / JAW_SEGMENTS as Real
