@@ -5,6 +5,15 @@
 //! SI units inside (m, kg, s, N, Pa, J); the model is 2D with unit depth, so forces are N per
 //! metre of depth and energies J per metre. See `docs/architecture.md` for the module map and
 //! the order of one time step.
+//!
+//! ```
+//! use rockcut::Material;
+//! let basalt = Material::load("idaho-basalt")?;
+//! // Contact stiffness per metre of depth, from the contact modulus.
+//! assert_eq!(basalt.kn(), basalt.contact_modulus_pa);
+//! assert!(Material::load("no-such-rock").is_err());
+//! # Ok::<(), rockcut::Error>(())
+//! ```
 #![deny(unsafe_code)]
 
 pub mod calibrate;
