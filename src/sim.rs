@@ -173,6 +173,8 @@ pub struct Simulation {
     wall_reference: Vec<Vec2>,
     /// Work done by particles with prescribed motion so far (J per m depth).
     driven_work: Real,
+    /// Work of walls that were removed (J per m depth).
+    retired_wall_work: Real,
     /// Damping work of all kicks up to the previous one, complete (J per m depth).
     damping_before: Real,
     /// The next step re-baselines the ledger's initial energy (set when radii change).
@@ -261,6 +263,7 @@ impl Simulation {
             max_wall_drift: 0.0,
             driven_work: 0.0,
             damping_before: 0.0,
+            retired_wall_work: 0.0,
             rebase_energy: false,
             diverged: None,
             particles,
@@ -462,9 +465,19 @@ impl Simulation {
 
     /// Removes all walls (e.g. the packing box once the specimen is made).
     pub fn remove_walls(&mut self) {
-        self.walls.clear();
-        self.wall_contacts.clear();
-        self.wall_reference.clear();
+        self.truncate_walls(0);
+    }
+
+    /// Removes the walls from index `keep` on (e.g. a cutter that has rolled away); their work
+    /// stays in the ledger.
+    pub fn truncate_walls(&mut self, keep: usize) {
+        if keep >= self.walls.len() {
+            return;
+        }
+        self.retired_wall_work += self.walls[keep..].iter().map(|w| w.work).sum::<Real>();
+        self.walls.truncate(keep);
+        self.wall_reference.truncate(keep);
+        self.wall_contacts.retain(|c| (c.wall as usize) < keep);
         self.force_rebuild();
     }
 
@@ -561,7 +574,9 @@ impl Simulation {
         // The ledger is at the synchronised time: this kick's second half is booked next step.
         l.damping = self.damping_before + moved.damping;
         self.damping_before = l.damping + moved.damping_after;
-        l.boundary_work = self.driven_work + self.walls.iter().map(|w| w.work).sum::<Real>();
+        l.boundary_work = self.driven_work
+            + self.retired_wall_work
+            + self.walls.iter().map(|w| w.work).sum::<Real>();
         if self.step == 0 || self.rebase_energy {
             // Energy that entered without boundary work (initial state, changed radii).
             l.initial = l.accounted() - l.boundary_work;
@@ -778,6 +793,7 @@ impl Simulation {
         let r_min = self.derived.min_radius;
         let energy_scale = l.initial.abs()
             + self.driven_work.abs()
+            + self.retired_wall_work.abs()
             + self.walls.iter().map(|w| w.work.abs()).sum::<Real>();
         let symptom = if moved.non_finite || !l.kinetic.is_finite() || !l.strain.is_finite() {
             Some("non-finite velocity or energy (NaN/inf)".to_string())

@@ -2,6 +2,8 @@
 //! the numbers it exists for.
 
 pub mod bts;
+pub mod cutter;
+pub mod lcm;
 pub mod toughness;
 pub mod ucs;
 

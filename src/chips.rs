@@ -1,0 +1,162 @@
+//! Chips: bonded clusters that no longer connect to the fixed base, found by union–find over
+//! the intact bonds. Single loose particles are crushed fines, counted apart.
+
+use crate::math::{Real, Vec2};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A detached bonded cluster.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Chip {
+    /// Its particles, in increasing index order.
+    pub particles: Vec<u32>,
+    /// Area of its disks (m² per m depth).
+    pub area_m2: Real,
+    /// Area-weighted centre (m).
+    pub centroid: Vec2,
+}
+
+/// Everything that came loose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Debris {
+    /// Largest first.
+    pub chips: Vec<Chip>,
+    pub fines: usize,
+    pub fines_area_m2: Real,
+}
+
+impl Debris {
+    /// Area of all chips, fines excluded (m²).
+    pub fn chip_area_m2(&self) -> Real {
+        self.chips.iter().map(|c| c.area_m2).sum()
+    }
+}
+
+/// Disjoint sets with union by size and path halving.
+struct DisjointSets {
+    parent: Vec<u32>,
+    size: Vec<u32>,
+}
+
+impl DisjointSets {
+    fn new(n: usize) -> Self {
+        DisjointSets {
+            parent: (0..n as u32).collect(),
+            size: vec![1; n],
+        }
+    }
+
+    fn find(&mut self, mut a: u32) -> u32 {
+        while self.parent[a as usize] != a {
+            let grand = self.parent[self.parent[a as usize] as usize];
+            self.parent[a as usize] = grand;
+            a = grand;
+        }
+        a
+    }
+
+    fn union(&mut self, a: u32, b: u32) {
+        let (mut ra, mut rb) = (self.find(a), self.find(b));
+        if ra == rb {
+            return;
+        }
+        if self.size[ra as usize] < self.size[rb as usize] {
+            std::mem::swap(&mut ra, &mut rb);
+        }
+        self.parent[rb as usize] = ra;
+        self.size[ra as usize] += self.size[rb as usize];
+    }
+}
+
+/// Clusters of particles joined by `intact_bonds` that contain no `anchored` particle (the
+/// particles held by the fixed base). Deterministic: chips are ordered by area, then by their
+/// first particle.
+pub fn find_debris(
+    positions: &[Vec2],
+    radii: &[Real],
+    intact_bonds: impl Iterator<Item = (u32, u32)>,
+    anchored: &[bool],
+) -> Debris {
+    let n = positions.len();
+    let mut sets = DisjointSets::new(n);
+    for (i, j) in intact_bonds {
+        sets.union(i, j);
+    }
+    let mut root_anchored = vec![false; n];
+    for (k, &a) in anchored.iter().enumerate() {
+        if a {
+            let r = sets.find(k as u32);
+            root_anchored[r as usize] = true;
+        }
+    }
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for k in 0..n as u32 {
+        let r = sets.find(k);
+        if !root_anchored[r as usize] {
+            members[r as usize].push(k);
+        }
+    }
+    let area = |k: u32| PI * radii[k as usize] * radii[k as usize];
+    let mut debris = Debris {
+        chips: Vec::new(),
+        fines: 0,
+        fines_area_m2: 0.0,
+    };
+    for group in members.into_iter().filter(|g| !g.is_empty()) {
+        if group.len() == 1 {
+            debris.fines += 1;
+            debris.fines_area_m2 += area(group[0]);
+            continue;
+        }
+        let area_m2: Real = group.iter().map(|&k| area(k)).sum();
+        let centroid = group.iter().fold(Vec2::zeros(), |acc, &k| {
+            acc + positions[k as usize] * area(k)
+        }) / area_m2;
+        debris.chips.push(Chip {
+            particles: group,
+            area_m2,
+            centroid,
+        });
+    }
+    debris.chips.sort_by(|a, b| {
+        b.area_m2
+            .total_cmp(&a.area_m2)
+            .then(a.particles[0].cmp(&b.particles[0]))
+    });
+    debris
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn detached_attached_and_loose_clusters() {
+        // 0–1–2 anchored through 0; 3–4–5 detached (a chip); 6 alone (a fine); 7–8 detached.
+        let positions: Vec<Vec2> = (0..9).map(|k| Vec2::new(k as f64, 0.0)).collect();
+        let radii = vec![1.0; 9];
+        let bonds = [(0, 1), (1, 2), (3, 4), (4, 5), (7, 8)];
+        let mut anchored = vec![false; 9];
+        anchored[0] = true;
+        let d = find_debris(&positions, &radii, bonds.iter().copied(), &anchored);
+        assert_eq!(d.chips.len(), 2);
+        assert_eq!(d.chips[0].particles, vec![3, 4, 5]);
+        assert_eq!(d.chips[1].particles, vec![7, 8]);
+        assert!((d.chips[0].area_m2 - 3.0 * PI).abs() < 1e-12);
+        assert!((d.chips[0].centroid - Vec2::new(4.0, 0.0)).norm() < 1e-12);
+        assert_eq!(d.fines, 1);
+        assert!((d.fines_area_m2 - PI).abs() < 1e-12);
+        assert!((d.chip_area_m2() - 5.0 * PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_cluster_anchored_anywhere_is_not_a_chip() {
+        let positions: Vec<Vec2> = (0..4).map(|k| Vec2::new(k as f64, 0.0)).collect();
+        let bonds = [(0, 1), (1, 2), (2, 3)];
+        let mut anchored = vec![false; 4];
+        anchored[3] = true;
+        let d = find_debris(&positions, &[0.5; 4], bonds.iter().copied(), &anchored);
+        assert!(d.chips.is_empty());
+        assert_eq!(d.fines, 0);
+    }
+}

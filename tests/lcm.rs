@@ -1,0 +1,148 @@
+//! The LCM scene on a small coarse block: it runs in seconds, closes its energy balance, is
+//! deterministic across thread counts, and rejects bad scene values before running.
+
+use rockcut::Material;
+use rockcut::scene::lcm::{LcmParams, LcmResult, run_lcm};
+use rockcut::specimen::{GenerationParams, Shape, Specimen};
+use std::sync::OnceLock;
+
+/// Idaho basalt with grains 2.5× larger and bond strengths scaled with them (strengths go as
+/// Tn / D̄), so a 8 × 3.5 cm block has about 750 disks.
+fn coarse() -> Material {
+    let mut m = Material::load("idaho-basalt").unwrap();
+    m.radius_min_m *= 2.5;
+    m.radius_max_m *= 2.5;
+    m.bond_normal_strength_n_per_m *= 2.5;
+    m.bond_shear_strength_n_per_m *= 2.5;
+    m
+}
+
+fn block() -> &'static Specimen {
+    static BLOCK: OnceLock<Specimen> = OnceLock::new();
+    BLOCK.get_or_init(|| {
+        let shape = Shape::Rectangle {
+            width_m: 0.08,
+            height_m: 0.035,
+        };
+        Specimen::generate(&coarse(), &GenerationParams::new(shape, 3)).unwrap()
+    })
+}
+
+fn params(threads: usize) -> LcmParams {
+    let mut p = LcmParams {
+        spacing_m: 0.03,
+        rate_scale: 200.0,
+        ..LcmParams::default()
+    };
+    p.sim.threads = threads;
+    p
+}
+
+fn run(threads: usize) -> LcmResult {
+    run_lcm(&coarse(), block(), &params(threads), &mut |_, _| {})
+        .unwrap()
+        .0
+}
+
+#[test]
+fn small_cut_runs_balances_energy_and_is_deterministic() {
+    let t = std::time::Instant::now();
+    let one = run(1);
+    println!(
+        "{} disks, {} steps in {:.2?}: work {:.1} + {:.1} J/m, peaks {:.3e} / {:.3e} N/m, \
+         chips {:.3e} m², {:?}, balance error {:.2e}",
+        one.particles,
+        one.steps,
+        t.elapsed(),
+        one.passes[0].work_j_per_m,
+        one.passes[1].work_j_per_m,
+        one.passes[0].peak_normal_force_n_per_m,
+        one.passes[1].peak_normal_force_n_per_m,
+        one.chip_area_m2,
+        one.chipping,
+        one.energy_balance_error
+    );
+    assert_eq!(one.passes.len(), 2);
+    for pass in &one.passes {
+        assert!(pass.work_j_per_m > 0.0);
+        assert!(pass.peak_normal_force_n_per_m > 0.0);
+        let deepest = pass
+            .curve
+            .iter()
+            .map(|q| q.penetration_m)
+            .fold(0.0, f64::max);
+        assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
+    }
+    assert!(
+        one.energy_balance_error < 0.01,
+        "{}",
+        one.energy_balance_error
+    );
+    assert!(
+        (one.total_work_j_per_m - one.energy.boundary_work).abs()
+            < 1e-9 * one.total_work_j_per_m.abs().max(1.0)
+    );
+    let two = run(2);
+    assert_eq!(one, two, "1 and 2 threads must give identical results");
+}
+
+#[test]
+fn bad_scene_values_are_rejected_before_running() {
+    let material = coarse();
+    let check = |p: LcmParams, field: &str| {
+        let e = match run_lcm(&material, block(), &p, &mut |_, _| {}) {
+            Ok(_) => panic!("{field}: accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(field) && e.contains("allowed"), "{e}");
+    };
+    check(
+        LcmParams {
+            penetration_m: 0.0,
+            ..params(1)
+        },
+        "penetration_m",
+    );
+    check(
+        LcmParams {
+            penetration_m: -0.001,
+            ..params(1)
+        },
+        "penetration_m",
+    );
+    check(
+        LcmParams {
+            penetration_m: 0.03,
+            ..params(1)
+        },
+        "penetration_m",
+    );
+    check(
+        LcmParams {
+            spacing_m: 0.005,
+            ..params(1)
+        },
+        "spacing_m",
+    );
+    check(
+        LcmParams {
+            first_pass_x_m: Some(0.001),
+            ..params(1)
+        },
+        "first_pass_x_m",
+    );
+    check(
+        LcmParams {
+            spacing_m: 0.2,
+            ..params(1)
+        },
+        "first_pass_x_m",
+    );
+    check(
+        LcmParams {
+            rate_scale: 0.0,
+            ..params(1)
+        },
+        "rate_scale",
+    );
+}
