@@ -29,6 +29,7 @@ pub mod particles;
 pub mod scene;
 pub mod sim;
 pub mod specimen;
+pub mod sweep;
 pub mod wall;
 
 pub use error::{Error, Result};

@@ -39,7 +39,7 @@ fn params(threads: usize) -> LcmParams {
 }
 
 fn run(threads: usize) -> LcmResult {
-    run_lcm(&coarse(), block(), &params(threads), &mut |_, _| {})
+    run_lcm(&coarse(), block(), &params(threads), &mut |_| {})
         .unwrap()
         .0
 }
@@ -90,7 +90,7 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
 fn bad_scene_values_are_rejected_before_running() {
     let material = coarse();
     let check = |p: LcmParams, field: &str| {
-        let e = match run_lcm(&material, block(), &p, &mut |_, _| {}) {
+        let e = match run_lcm(&material, block(), &p, &mut |_| {}) {
             Ok(_) => panic!("{field}: accepted"),
             Err(e) => e.to_string(),
         };

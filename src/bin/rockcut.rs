@@ -7,7 +7,10 @@ use rockcut::calibrate::{
     Verdict, calibrate, measure,
 };
 use rockcut::output::{csv::write_csv, picture, vtk};
+use rockcut::scene::cutter::Profile;
+use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, picture_groups, run_lcm};
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
+use rockcut::sweep::run_sweep;
 use rockcut::{Error, Material};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -38,6 +41,140 @@ enum Command {
     Calibrate(CalibrateArgs),
     /// Generate a bonded specimen by radius expansion and save it (JSON).
     Generate(GenerateArgs),
+    /// Cut a rock block with two sequential disc-cutter passes at one spacing (the numerical
+    /// linear cutting machine): forces, work, chips, specific energy, pictures.
+    Cut(CutArgs),
+    /// Run the cut at several spacings in parallel and find the s/p of minimum specific energy.
+    Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+struct LcmArgs {
+    /// Material: a built-in name (idaho-basalt) or a material file (.toml or .json).
+    #[arg(long, default_value = "idaho-basalt")]
+    material: String,
+    /// Penetration p of each pass (mm).
+    #[arg(long, default_value_t = 4.0)]
+    penetration_mm: f64,
+    /// Cutter tip width t (mm).
+    #[arg(long, default_value_t = 8.4)]
+    tip_width_mm: f64,
+    /// Disc cutter radius Rc (mm) of the Eq. 5–6 depth profile.
+    #[arg(long, default_value_t = 63.5)]
+    cutter_radius_mm: f64,
+    /// Translational speed of the disc (m/s) of the Eq. 5–6 depth profile.
+    #[arg(long, default_value_t = 0.254)]
+    translational_speed_m_per_s: f64,
+    /// Use a constant-speed depth profile at this speed (m/s) instead of the disc kinematics.
+    #[arg(long)]
+    constant_speed_m_per_s: Option<f64>,
+    /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1).
+    #[arg(long, default_value_t = 100.0)]
+    rate_scale: f64,
+    /// Block width (mm).
+    #[arg(long, default_value_t = 200.0)]
+    block_width_mm: f64,
+    /// Block height (mm).
+    #[arg(long, default_value_t = 70.0)]
+    block_height_mm: f64,
+    /// Grain-size factor (the resolution knob): radii × F and bond strengths × F, so σc and σt
+    /// stay. 1 is the paper's resolution (~23,500 disks in the 20 × 7 cm block); the default 2
+    /// has ~4× fewer disks and runs ~8× faster.
+    #[arg(long, default_value_t = 2.0)]
+    grain_scale: f64,
+    /// Seed of the specimen generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads. Default: all cores.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Folder where generated specimens are kept and reused.
+    #[arg(long, default_value = "specimens")]
+    specimen_cache: PathBuf,
+}
+
+impl LcmArgs {
+    fn threads(&self) -> usize {
+        self.threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get().min(256)))
+    }
+
+    /// The material at the chosen grain size.
+    fn material(&self) -> Result<Material, Error> {
+        let mut m = Material::load(&self.material)?;
+        if !(self.grain_scale.is_finite() && (0.2..=10.0).contains(&self.grain_scale)) {
+            return Err(Error::invalid(
+                "--grain-scale",
+                self.grain_scale,
+                "0.2 to 10",
+            ));
+        }
+        m.radius_min_m *= self.grain_scale;
+        m.radius_max_m *= self.grain_scale;
+        m.bond_normal_strength_n_per_m *= self.grain_scale;
+        m.bond_shear_strength_n_per_m *= self.grain_scale;
+        Ok(m)
+    }
+
+    fn params(&self, spacing_m: f64) -> LcmParams {
+        let mut p = LcmParams {
+            penetration_m: self.penetration_mm * 1e-3,
+            spacing_m,
+            tip_width_m: self.tip_width_mm * 1e-3,
+            profile: match self.constant_speed_m_per_s {
+                Some(v) => Profile::ConstantSpeed { speed_m_per_s: v },
+                None => Profile::Disc {
+                    cutter_radius_m: self.cutter_radius_mm * 1e-3,
+                    translational_speed_m_per_s: self.translational_speed_m_per_s,
+                },
+            },
+            rate_scale: self.rate_scale,
+            ..LcmParams::default()
+        };
+        p.sim.threads = self.threads();
+        p
+    }
+
+    /// The block specimen, generated or read from the cache.
+    fn block(&self, material: &Material) -> Result<Specimen, Error> {
+        let params = GenerationParams {
+            threads: self.threads(),
+            ..GenerationParams::new(
+                Shape::Rectangle {
+                    width_m: self.block_width_mm * 1e-3,
+                    height_m: self.block_height_mm * 1e-3,
+                },
+                self.seed,
+            )
+        };
+        with_spinner("generating the block", || {
+            Specimen::load_or_generate(material, &params, Some(&self.specimen_cache))
+        })
+    }
+}
+
+#[derive(Args)]
+struct CutArgs {
+    #[command(flatten)]
+    lcm: LcmArgs,
+    /// Spacing s between the two passes (mm).
+    #[arg(long, default_value_t = 40.0)]
+    spacing_mm: f64,
+    /// Output folder.
+    #[arg(long, default_value = "results/cut")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    lcm: LcmArgs,
+    /// Spacings to run (mm), comma-separated. Default: the paper's Table 2 for p = 4 mm.
+    #[arg(long, value_delimiter = ',', default_value = "30,40,50,63.5")]
+    spacings_mm: Vec<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "results/sweep")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -168,6 +305,8 @@ fn main() -> ExitCode {
         Command::Check(args) => run_check(&args),
         Command::Calibrate(args) => run_calibrate(&args),
         Command::Generate(args) => run_generate(&args),
+        Command::Cut(args) => run_cut(&args),
+        Command::Sweep(args) => run_sweep_command(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -300,6 +439,222 @@ fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
         specimen.porosity
     );
     Ok(())
+}
+
+fn run_cut(args: &CutArgs) -> Result<(), Error> {
+    let material = args.lcm.material()?;
+    let params = args.lcm.params(args.spacing_mm * 1e-3);
+    params.validate(
+        args.lcm.block_width_mm * 1e-3,
+        args.lcm.block_height_mm * 1e-3,
+    )?;
+    let block = args.lcm.block(&material)?;
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let started = Instant::now();
+    let bar = spinner("cutting");
+    let mut picture_error = None;
+    let run = run_lcm(&material, &block, &params, &mut |event| match event {
+        LcmEvent::Point(k, q) => bar.set_message(format!(
+            "pass {}: penetration {:.2} mm, normal force {:.1} kN/m",
+            k + 1,
+            1e3 * q.penetration_m,
+            q.normal_force_n_per_m / 1e3
+        )),
+        LcmEvent::PassDone(k, sim, debris) => {
+            let groups = picture_groups(sim.particles.len(), debris);
+            for ext in ["png", "svg"] {
+                let path = args.out.join(format!("after_pass_{}.{ext}", k + 1));
+                if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
+                    picture_error.get_or_insert(e);
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    let (result, sim) = run?;
+    if let Some(e) = picture_error {
+        return Err(e);
+    }
+    print_cut(&result);
+    write_file(&args.out.join("cut.json"), &to_json(&cut_summary(&result)))?;
+    for (k, pass) in result.passes.iter().enumerate() {
+        write_csv(
+            &args.out.join(format!("force_pass_{}.csv", k + 1)),
+            &["time_s", "penetration_m", "normal_force_n_per_m"],
+            pass.curve
+                .iter()
+                .map(|q| vec![q.time_s, q.penetration_m, q.normal_force_n_per_m]),
+        )?;
+    }
+    let curves: Vec<Vec<(f64, f64)>> = result
+        .passes
+        .iter()
+        .map(|p| {
+            p.curve
+                .iter()
+                .map(|q| (1e3 * q.penetration_m, q.normal_force_n_per_m / 1e3))
+                .collect()
+        })
+        .collect();
+    for ext in ["svg", "png"] {
+        picture::plot_curves(
+            &args.out.join(format!("force_penetration.{ext}")),
+            "Normal force vs penetration",
+            "penetration (mm)",
+            "normal force (kN per m depth)",
+            &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
+        )?;
+    }
+    vtk::write_vtp(&args.out.join("particles.vtp"), &sim)?;
+    vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), &sim)?;
+    println!(
+        "wrote {} ({:.0} s)",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
+    let material = args.lcm.material()?;
+    let base = args
+        .lcm
+        .params(args.spacings_mm.first().copied().unwrap_or(40.0) * 1e-3);
+    let block = args.lcm.block(&material)?;
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
+    let started = Instant::now();
+    let bar = ProgressBar::new(spacings.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} cases [{elapsed_precise}] {msg}")
+            .expect("valid template"),
+    );
+    bar.enable_steady_tick(Duration::from_millis(200));
+    let sweep = run_sweep(
+        &material,
+        &block,
+        &base,
+        &spacings,
+        args.lcm.threads(),
+        &|r: &LcmResult| {
+            bar.inc(1);
+            bar.set_message(format!("s/p {:.1} done", r.s_over_p));
+        },
+    );
+    bar.finish_and_clear();
+    let sweep = sweep?;
+    println!(
+        "p = {:.1} mm, {} disks, loading-rate scale {}",
+        1e3 * sweep.penetration_m,
+        block.len(),
+        args.lcm.rate_scale
+    );
+    for r in &sweep.cases {
+        print_cut(r);
+    }
+    match &sweep.optimum {
+        Some(o) => println!(
+            "optimum s/p {:.2} ({}; best case s/p {:.2} at {:.3e} J/m³)",
+            o.s_over_p, o.method, o.best_s_over_p, o.best_specific_energy_j_per_m3
+        ),
+        None => println!("no case formed a main chip: no optimum"),
+    }
+    let summary = serde_json::json!({
+        "material": material,
+        "penetration_m": sweep.penetration_m,
+        "optimum": sweep.optimum,
+        "cases": sweep.cases.iter().map(cut_summary).collect::<Vec<_>>(),
+    });
+    write_file(&args.out.join("sweep.json"), &to_json(&summary))?;
+    write_csv(
+        &args.out.join("sweep.csv"),
+        &[
+            "spacing_m",
+            "s_over_p",
+            "total_work_j_per_m",
+            "chip_area_m2",
+            "specific_energy_j_per_m3",
+            "main_chip",
+        ],
+        sweep.cases.iter().map(|r| {
+            vec![
+                r.spacing_m,
+                r.s_over_p,
+                r.total_work_j_per_m,
+                r.chip_area_m2,
+                r.specific_energy_j_per_m3.unwrap_or(f64::NAN),
+                f64::from(u8::from(r.chipping == Chipping::MainChip)),
+            ]
+        }),
+    )?;
+    let points: Vec<(f64, f64)> = sweep
+        .cases
+        .iter()
+        .filter_map(|r| r.specific_energy_j_per_m3.map(|e| (r.s_over_p, e / 1e6)))
+        .collect();
+    for ext in ["svg", "png"] {
+        picture::plot_curves(
+            &args.out.join(format!("specific_energy.{ext}")),
+            "Specific energy vs s/p",
+            "s/p",
+            "specific energy (MJ/m³)",
+            &[("cases with a main chip", &points)],
+        )?;
+    }
+    println!(
+        "wrote {} ({:.0} s)",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn print_cut(r: &LcmResult) {
+    let se = r.specific_energy_j_per_m3.map_or_else(
+        || "isolated chipping (groove)".to_string(),
+        |e| format!("specific energy {e:.3e} J/m³"),
+    );
+    println!(
+        "  s {:5.1} mm (s/p {:5.2}): work {:7.1} + {:7.1} J/m, peak force {:6.1} / {:6.1} kN/m, \
+         chip area {:.3e} m², {se}",
+        1e3 * r.spacing_m,
+        r.s_over_p,
+        r.passes[0].work_j_per_m,
+        r.passes[1].work_j_per_m,
+        r.passes[0].peak_normal_force_n_per_m / 1e3,
+        r.passes[1].peak_normal_force_n_per_m / 1e3,
+        r.chip_area_m2
+    );
+}
+
+/// A cut's result without its long lists (curves go to CSV, chip particle lists are dropped).
+fn cut_summary(r: &LcmResult) -> serde_json::Value {
+    let mut v = serde_json::to_value(r).expect("results serialize");
+    if let Some(obj) = v.as_object_mut() {
+        obj.remove("debris");
+        obj.insert(
+            "chips".into(),
+            serde_json::json!(
+                r.debris
+                    .chips
+                    .iter()
+                    .map(|c| serde_json::json!({
+                        "particles": c.particles.len(),
+                        "area_m2": c.area_m2,
+                        "centroid_m": [c.centroid.x, c.centroid.y],
+                    }))
+                    .collect::<Vec<_>>()
+            ),
+        );
+        if let Some(passes) = obj.get_mut("passes").and_then(|p| p.as_array_mut()) {
+            for pass in passes {
+                if let Some(p) = pass.as_object_mut() {
+                    p.remove("curve");
+                }
+            }
+        }
+    }
+    v
 }
 
 /// Runs UCS and BTS with a live progress line.

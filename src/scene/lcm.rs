@@ -198,13 +198,22 @@ pub struct LcmResult {
     pub timestep_s: Real,
 }
 
+/// What a running cut reports as it goes.
+pub enum LcmEvent<'a> {
+    /// A force point of pass `0` or `1`.
+    Point(usize, &'a ForcePoint),
+    /// Pass `0` or `1` has ended (its cutter removed); the state and what has come loose so far.
+    PassDone(usize, &'a Simulation, &'a Debris),
+}
+
 /// Runs both passes on a rectangular block specimen (top surface at y = 0, x from 0 to its
-/// width). `on_point` sees every force point as it is made (for progress display).
+/// width). `on_event` sees every force point and the end of each pass (for progress display
+/// and pictures).
 pub fn run_lcm(
     material: &Material,
     specimen: &Specimen,
     params: &LcmParams,
-    on_point: &mut dyn FnMut(usize, &ForcePoint),
+    on_event: &mut dyn FnMut(LcmEvent),
 ) -> Result<(LcmResult, Simulation)> {
     let Shape::Rectangle { width_m, height_m } = specimen.shape else {
         return Err(Error::invalid(
@@ -243,7 +252,9 @@ pub fn run_lcm(
     let mut passes = Vec::new();
     for (k, x) in [x1, x2].into_iter().enumerate() {
         let broken_before = count_modes(&sim);
-        let pass = run_pass(&mut sim, material, params, x, &mut |p| on_point(k, p))?;
+        let pass = run_pass(&mut sim, material, params, x, &mut |p| {
+            on_event(LcmEvent::Point(k, p))
+        })?;
         let broken_after = count_modes(&sim);
         passes.push(PassResult {
             broken_tension: broken_after.0 - broken_before.0,
@@ -251,18 +262,10 @@ pub fn run_lcm(
             ..pass
         });
         sim.truncate_walls(fixed_walls);
+        on_event(LcmEvent::PassDone(k, &sim, &debris_of(&sim, &anchored)));
     }
 
-    let p = &sim.particles;
-    let debris = find_debris(
-        &p.pos,
-        &p.radius,
-        sim.contacts()
-            .iter()
-            .filter(|c| c.bond == BondState::Intact)
-            .map(|c| (c.i, c.j)),
-        &anchored,
-    );
+    let debris = debris_of(&sim, &anchored);
     let main_chip = debris.chips.iter().find(|c| {
         c.particles.len() >= params.main_chip_min_particles
             && c.centroid.x > x1
@@ -294,6 +297,31 @@ pub fn run_lcm(
         passes,
     };
     Ok((result, sim))
+}
+
+/// What has come loose: clusters of intact bonds holding no anchored particle.
+fn debris_of(sim: &Simulation, anchored: &[bool]) -> Debris {
+    let p = &sim.particles;
+    find_debris(
+        &p.pos,
+        &p.radius,
+        sim.contacts()
+            .iter()
+            .filter(|c| c.bond == BondState::Intact)
+            .map(|c| (c.i, c.j)),
+        anchored,
+    )
+}
+
+/// Particle groups for pictures: k for the k-th largest chip (from 1), 0 for everything else.
+pub fn picture_groups(particles: usize, debris: &Debris) -> Vec<u32> {
+    let mut group = vec![0u32; particles];
+    for (k, chip) in debris.chips.iter().enumerate() {
+        for &i in &chip.particles {
+            group[i as usize] = k as u32 + 1;
+        }
+    }
+    group
 }
 
 /// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.
