@@ -69,7 +69,8 @@ struct LcmArgs {
     #[arg(long)]
     constant_speed_m_per_s: Option<f64>,
     /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1).
-    #[arg(long, default_value_t = 100.0)]
+    /// Not converged at the default: see docs/lcm.md for what halving it changes.
+    #[arg(long, default_value_t = 25.0)]
     rate_scale: f64,
     /// Block width (mm).
     #[arg(long, default_value_t = 200.0)]

@@ -50,7 +50,7 @@ impl Default for LcmParams {
             tip_width_m: 0.0084,
             flank_angle_deg: 20.0,
             profile: Profile::paper_disc(),
-            rate_scale: 100.0,
+            rate_scale: 25.0,
             tool_friction: 0.0,
             record_every_steps: 100,
             main_chip_min_particles: 10,
