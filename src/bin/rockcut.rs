@@ -331,11 +331,8 @@ fn run_check(args: &CheckArgs) -> Result<(), Error> {
     print_table(&material.name, m, &targets);
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     write_check_outputs(&args.out, &material, &setup, &measurement, &targets)?;
-    println!(
-        "\nwrote {} ({:.0} s)",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    );
+    println!();
+    print_written(&args.out, started);
     Ok(())
 }
 
@@ -508,11 +505,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     }
     vtk::write_vtp(&args.out.join("particles.vtp"), &sim)?;
     vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), &sim)?;
-    println!(
-        "wrote {} ({:.0} s)",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    );
+    print_written(&args.out, started);
     Ok(())
 }
 
@@ -602,11 +595,7 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
             &[("cases with a main chip", &points)],
         )?;
     }
-    println!(
-        "wrote {} ({:.0} s)",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    );
+    print_written(&args.out, started);
     Ok(())
 }
 
@@ -861,6 +850,14 @@ fn write_check_outputs(
     vtk::write_vtp(&out.join("bts_particles.vtp"), &measurement.bts_sim)?;
     vtk::write_breaks_vtp(&out.join("bts_breaks.vtp"), &measurement.bts_sim)?;
     Ok(())
+}
+
+fn print_written(out: &Path, started: Instant) {
+    println!(
+        "wrote {} ({:.0} s)",
+        out.display(),
+        started.elapsed().as_secs_f64()
+    );
 }
 
 /// A result as JSON without its (long) curve, which goes to CSV.
