@@ -2,9 +2,9 @@
 //! loaded from files so a scene never regenerates one it already has.
 //!
 //! Generation: random non-overlapping centres at reduced radii inside a walled box, radii grown
-//! in stages to the target porosity with frictionless cycling, brought to a small isotropic
-//! stress, floaters (fewer than 3 contacts) removed, a disk carved out if asked for, and a
-//! contact bond installed at every contact.
+//! in stages to the target porosity with frictionless cycling and quenched to rest, floaters
+//! (fewer than 2 contacts) removed, a disk carved out if asked for, a stress-free contact bond
+//! installed at every contact, and the particles renumbered along a Z-order curve.
 
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::material::{Material, RadiusDistribution};
