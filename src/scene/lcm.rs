@@ -100,7 +100,7 @@ impl LcmParams {
             return Err(Error::invalid(
                 "spacing_m",
                 self.spacing_m,
-                &format!("at least the tip width ({} m)", self.tip_width_m),
+                &format!("at least the tip width ({:.4} m)", self.tip_width_m),
             ));
         }
         let (x1, x2) = self.pass_positions(block_width_m);
