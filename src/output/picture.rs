@@ -156,8 +156,23 @@ impl Scene {
             .collect();
         let walls: Vec<_> = sim.walls.iter().map(|w| (w.a, w.b)).collect();
 
+        // Where there are walls, the frame is theirs (with a margin of a fifth of their span),
+        // so a few grains flung far off do not shrink the specimen to a strip.
+        let mut frame = Bounds::default();
+        for &(a, b) in &walls {
+            frame.add(a);
+            frame.add(b);
+        }
+        let margin = 0.2 * frame.size().max();
+        let inside = |c: Vec2| {
+            walls.is_empty()
+                || (c.x >= frame.min.x - margin
+                    && c.x <= frame.max.x + margin
+                    && c.y >= frame.min.y - margin
+                    && c.y <= frame.max.y + margin)
+        };
         let mut bounds = Bounds::default();
-        for &(c, r, _) in &disks {
+        for &(c, r, _) in disks.iter().filter(|d| inside(d.0)) {
             bounds.add(c - Vec2::new(r, r));
             bounds.add(c + Vec2::new(r, r));
         }
@@ -165,7 +180,7 @@ impl Scene {
             bounds.add(a);
             bounds.add(b);
         }
-        for b in &sim.breaks {
+        for b in sim.breaks.iter().filter(|b| inside(b.position)) {
             bounds.add(b.position);
         }
         let span = bounds.size().max();
