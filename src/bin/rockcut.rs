@@ -96,8 +96,7 @@ struct LcmArgs {
 
 impl LcmArgs {
     fn threads(&self) -> usize {
-        self.threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get().min(256)))
+        self.threads.unwrap_or_else(all_cores)
     }
 
     /// The material at the chosen grain size.
@@ -229,9 +228,7 @@ impl TestArgs {
         }
         setup.test.platen_speed_m_per_s = self.platen_speed_m_per_s;
         setup.test.sim.damping = self.damping;
-        setup.test.sim.threads = self.threads.unwrap_or_else(|| {
-            std::thread::available_parallelism().map_or(1, |n| n.get().min(256))
-        });
+        setup.test.sim.threads = self.threads.unwrap_or_else(all_cores);
         setup
     }
 }
@@ -420,9 +417,7 @@ fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
         }
     };
     let params = GenerationParams {
-        threads: args
-            .threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        threads: args.threads.unwrap_or_else(all_cores),
         ..GenerationParams::new(shape, args.seed)
     };
     let specimen = with_spinner("generating specimen", || {
@@ -850,6 +845,11 @@ fn write_check_outputs(
     vtk::write_vtp(&out.join("bts_particles.vtp"), &measurement.bts_sim)?;
     vtk::write_breaks_vtp(&out.join("bts_breaks.vtp"), &measurement.bts_sim)?;
     Ok(())
+}
+
+/// The default thread count: every core (the simulations accept 1–256).
+fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(256))
 }
 
 fn print_written(out: &Path, started: Instant) {
