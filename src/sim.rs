@@ -144,6 +144,8 @@ struct Derived {
     wall_incidence: Incidence,
     pair_forces: Vec<PairForce>,
     wall_forces: Vec<WallForce>,
+    /// Total force on each wall, reused every step.
+    wall_totals: Vec<Vec2>,
     /// Smallest radius, for the per-step divergence test.
     min_radius: Real,
 }
@@ -658,7 +660,9 @@ impl Simulation {
         self.derived
             .wall_forces
             .resize(self.wall_contacts.len(), WallForce::default());
-        let mut wall_force = vec![Vec2::zeros(); self.walls.len()];
+        let wall_force = &mut self.derived.wall_totals;
+        wall_force.clear();
+        wall_force.resize(self.walls.len(), Vec2::zeros());
         for (wc, out) in self
             .wall_contacts
             .iter_mut()
@@ -677,8 +681,8 @@ impl Simulation {
             wall_force[wc.wall as usize] -= f;
             add_energies(&mut sums, &o);
         }
-        for (w, f) in self.walls.iter_mut().zip(wall_force) {
-            w.record_force(f);
+        for (w, f) in self.walls.iter_mut().zip(wall_force.iter()) {
+            w.record_force(*f);
         }
         sums
     }

@@ -7,26 +7,15 @@
 //! `(ω_max Δt)²` and four times smaller when Δt is halved. Above the critical step the run must
 //! report `Error::Diverged`, never return non-finite numbers.
 
+mod common;
+use common::Lcg;
+
 use rockcut::math::Vec2;
 use rockcut::{Error, Material, SimConfig, Simulation};
 
 const R: f64 = 0.4e-3;
 const COLS: usize = 9;
 const ROWS: usize = 9;
-
-/// Deterministic pseudo-random numbers in [-1, 1) (64-bit LCG, top 53 bits).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        let unit = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
-        2.0 * unit - 1.0
-    }
-}
 
 fn unbreakable_material() -> Material {
     let mut m = Material::load("idaho-basalt").unwrap();

@@ -2,23 +2,12 @@
 //! pair force applied equal and opposite, so the total momentum is constant up to round-off.
 //! (Local damping is an external force and does not conserve momentum; it is not tested.)
 
+mod common;
+use common::Lcg;
+
 use rockcut::contact::BondState;
 use rockcut::math::Vec2;
 use rockcut::{Material, SimConfig, Simulation};
-
-/// Deterministic pseudo-random numbers in [-1, 1) (64-bit LCG, top 53 bits).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        let unit = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
-        2.0 * unit - 1.0
-    }
-}
 
 /// A 10 × 10 jittered grid of disks of random radii (0.3–0.49 mm), 0.05 mm apart on average,
 /// moving at random velocities (~1 m/s; a collision overlap is then ~1e-7 m) and spins, with a net drift so the momentum is not

@@ -83,20 +83,13 @@ struct LcmArgs {
     /// has ~4× fewer disks and runs ~8× faster.
     #[arg(long, default_value_t = 2.0)]
     grain_scale: f64,
-    /// Seed of the specimen generator.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Worker threads. Default: all cores.
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Folder where generated specimens are kept and reused.
-    #[arg(long, default_value = "specimens")]
-    specimen_cache: PathBuf,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 impl LcmArgs {
     fn threads(&self) -> usize {
-        self.threads.unwrap_or_else(all_cores)
+        self.run.threads()
     }
 
     /// The material at the chosen grain size.
@@ -144,11 +137,11 @@ impl LcmArgs {
                     width_m: self.block_width_mm * 1e-3,
                     height_m: self.block_height_mm * 1e-3,
                 },
-                self.seed,
+                self.run.seed,
             )
         };
         with_spinner("generating the block", || {
-            Specimen::load_or_generate(material, &params, Some(&self.specimen_cache))
+            Specimen::load_or_generate(material, &params, Some(&self.run.specimen_cache))
         })
     }
 }
@@ -201,6 +194,13 @@ struct TestArgs {
     /// Local damping coefficient α in [0, 1).
     #[arg(long, default_value_t = 0.7)]
     damping: f64,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+/// Settings every simulating command shares.
+#[derive(Args)]
+struct RunArgs {
     /// Seed of the specimen generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -212,13 +212,19 @@ struct TestArgs {
     specimen_cache: PathBuf,
 }
 
+impl RunArgs {
+    fn threads(&self) -> usize {
+        self.threads.unwrap_or_else(all_cores)
+    }
+}
+
 impl TestArgs {
     fn setup(&self) -> CheckSetup {
         let mut setup = CheckSetup {
             ucs_width_m: self.ucs_width_mm * 1e-3,
             ucs_height_m: self.ucs_height_mm * 1e-3,
             bts_diameter_m: self.bts_diameter_mm * 1e-3,
-            seed: self.seed,
+            seed: self.run.seed,
             ..CheckSetup::default()
         };
         if self.quick {
@@ -228,7 +234,7 @@ impl TestArgs {
         }
         setup.test.platen_speed_m_per_s = self.platen_speed_m_per_s;
         setup.test.sim.damping = self.damping;
-        setup.test.sim.threads = self.threads.unwrap_or_else(all_cores);
+        setup.test.sim.threads = self.run.threads();
         setup
     }
 }
@@ -321,7 +327,7 @@ fn run_check(args: &CheckArgs) -> Result<(), Error> {
     let targets = MacroTargets::idaho_basalt();
     let started = Instant::now();
     let specimens = with_spinner("generating specimens", || {
-        setup.specimens(&material, Some(&args.test.specimen_cache))
+        setup.specimens(&material, Some(&args.test.run.specimen_cache))
     })?;
     let measurement = measure_with_progress(&material, &specimens, &setup)?;
     let m = &measurement.properties;
@@ -346,7 +352,7 @@ fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
     };
     targets.validate()?;
     let specimens = with_spinner("generating specimens", || {
-        setup.specimens(&start, Some(&args.test.specimen_cache))
+        setup.specimens(&start, Some(&args.test.run.specimen_cache))
     })?;
     let spinner = spinner("calibrating: round 1");
     let rounds = calibrate(

@@ -4,7 +4,7 @@
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
 use super::ucs::UcsParams;
-use super::{Loader, load_to_failure};
+use super::{Loader, load_to_failure, walls_added};
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result};
 use crate::material::Material;
@@ -64,8 +64,7 @@ pub fn run_bts(
     };
     let mut sim = specimen.simulation(material, vec![], params.sim.clone())?;
     let jaws = add_curved_jaws(&mut sim, material)?;
-    sim.refresh_contacts();
-    sim.recompute_timestep();
+    walls_added(&mut sim);
     let mut curve = Vec::new();
     let history = load_to_failure(
         &mut sim,

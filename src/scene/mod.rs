@@ -53,6 +53,13 @@ pub(crate) fn add_platens(
     })
 }
 
+/// Brings contact lists and time step up to date once a scene has added its walls, so the first
+/// step already sees the wall contacts and their stiffness.
+pub(crate) fn walls_added(sim: &mut Simulation) {
+    sim.refresh_contacts();
+    sim.recompute_timestep();
+}
+
 /// Two groups of walls that close on a specimen: a platen each (UCS) or a curved jaw each (BTS).
 pub(crate) struct Loader {
     pub bottom: Vec<usize>,

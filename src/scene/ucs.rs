@@ -3,7 +3,7 @@
 //! the energy-balance fracture toughness.
 
 use super::toughness::{Toughness, fracture_toughness};
-use super::{add_platens, load_to_failure, slope};
+use super::{add_platens, load_to_failure, slope, walls_added};
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -130,8 +130,7 @@ pub fn run_ucs(
     };
     let mut sim = specimen.simulation(material, vec![], params.sim.clone())?;
     let platens = add_platens(&mut sim, material, 0.5 * width_m)?;
-    sim.refresh_contacts();
-    sim.recompute_timestep();
+    walls_added(&mut sim);
 
     // Side bands whose mean x gives the lateral strain.
     let p = &sim.particles;
