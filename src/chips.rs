@@ -17,7 +17,7 @@ pub struct Chip {
 }
 
 /// Everything that came loose.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Debris {
     /// Largest first.
     pub chips: Vec<Chip>,
@@ -28,7 +28,8 @@ pub struct Debris {
 impl Debris {
     /// Area of all chips, fines excluded (m²).
     pub fn chip_area_m2(&self) -> Real {
-        self.chips.iter().map(|c| c.area_m2).sum()
+        // A fold from +0: an empty sum of floats is −0.
+        self.chips.iter().fold(0.0, |a, c| a + c.area_m2)
     }
 }
 

@@ -26,6 +26,8 @@ pub mod math;
 pub mod neighbor;
 pub mod output;
 pub mod particles;
+pub mod pool;
+pub mod rig;
 pub mod scene;
 pub mod sim;
 pub mod specimen;

@@ -22,6 +22,7 @@ use crate::material::Material;
 use crate::math::{Real, Vec2, perp};
 use crate::neighbor::{Incidence, candidate_pairs, candidate_wall_pairs};
 use crate::particles::Particles;
+use crate::pool::WorkerPool;
 use crate::wall::{Wall, WallContact, update_wall_contact};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -139,7 +140,7 @@ struct ParticleSums {
 /// Data derived from the state, rebuilt after deserialization.
 #[derive(Default)]
 struct Derived {
-    pool: Option<Arc<rayon::ThreadPool>>,
+    pool: Option<Arc<WorkerPool>>,
     incidence: Incidence,
     wall_incidence: Incidence,
     pair_forces: Vec<PairForce>,
@@ -555,7 +556,7 @@ impl Simulation {
         {
             self.rebuild_neighbors();
         }
-        let pool = self.pool();
+        let pool = self.pool()?;
         let dt = self.dt;
         let sums = pool.install(|| {
             let contact_sums = self.compute_pair_forces(dt);
@@ -590,16 +591,13 @@ impl Simulation {
         self.check_divergence(&moved)
     }
 
-    fn pool(&mut self) -> Arc<rayon::ThreadPool> {
+    fn pool(&mut self) -> Result<Arc<WorkerPool>> {
         if self.derived.pool.is_none() {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(self.config.threads)
-                .thread_name(|i| format!("rockcut-{i}"))
-                .build()
-                .expect("building a thread pool of 1–256 threads");
-            self.derived.pool = Some(Arc::new(pool));
+            self.derived.pool = Some(Arc::new(WorkerPool::new(self.config.threads, "rockcut")?));
         }
-        Arc::clone(self.derived.pool.as_ref().expect("pool just built"))
+        Ok(Arc::clone(
+            self.derived.pool.as_ref().expect("pool just built"),
+        ))
     }
 
     /// Particle–particle contact forces, in parallel over fixed chunks of the contact list.
@@ -925,6 +923,17 @@ impl Simulation {
         }
         let mut sim: Simulation =
             bincode::deserialize(&bytes[12..]).map_err(|e| bad(&e.to_string()))?;
+        sim.after_deserialize(threads)?;
+        Ok(sim)
+    }
+
+    /// Checks a deserialized state and rebuilds what is derived from it (a pool of `threads`).
+    pub(crate) fn after_deserialize(&mut self, threads: usize) -> Result<()> {
+        let bad = |detail: &str| Error::Parse {
+            what: "simulation state".into(),
+            detail: detail.to_string(),
+        };
+        let sim = self;
         sim.config.threads = threads;
         sim.config.validate()?;
         let n = sim.particles.len();
@@ -953,7 +962,7 @@ impl Simulation {
             return Err(bad("inconsistent array lengths or indices"));
         }
         sim.rebuild_incidence();
-        Ok(sim)
+        Ok(())
     }
 }
 

@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::math::Real;
+use crate::pool::WorkerPool;
 use crate::scene::lcm::{Chipping, LcmParams, LcmResult, run_lcm};
 use crate::specimen::Specimen;
 use rayon::prelude::*;
@@ -69,11 +70,7 @@ pub fn run_sweep(
     for c in &cases {
         c.validate(width_m, height_m)?;
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .thread_name(|i| format!("rockcut-sweep-{i}"))
-        .build()
-        .map_err(|e| Error::NoResult(format!("could not start the sweep's threads: {e}")))?;
+    let pool = WorkerPool::new(workers, "rockcut-sweep")?;
     let results: Vec<Result<LcmResult>> = pool.install(|| {
         cases
             .par_iter()

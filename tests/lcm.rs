@@ -1,32 +1,10 @@
 //! The LCM scene on a small coarse block: it runs in seconds, closes its energy balance, is
 //! deterministic across thread counts, and rejects bad scene values before running.
 
-use rockcut::Material;
 use rockcut::scene::lcm::{LcmParams, LcmResult, run_lcm};
-use rockcut::specimen::{GenerationParams, Shape, Specimen};
-use std::sync::OnceLock;
 
-/// Idaho basalt with grains 2.5× larger and bond strengths scaled with them (strengths go as
-/// Tn / D̄), so a 8 × 3.5 cm block has about 750 disks.
-fn coarse() -> Material {
-    let mut m = Material::load("idaho-basalt").unwrap();
-    m.radius_min_m *= 2.5;
-    m.radius_max_m *= 2.5;
-    m.bond_normal_strength_n_per_m *= 2.5;
-    m.bond_shear_strength_n_per_m *= 2.5;
-    m
-}
-
-fn block() -> &'static Specimen {
-    static BLOCK: OnceLock<Specimen> = OnceLock::new();
-    BLOCK.get_or_init(|| {
-        let shape = Shape::Rectangle {
-            width_m: 0.08,
-            height_m: 0.035,
-        };
-        Specimen::generate(&coarse(), &GenerationParams::new(shape, 3)).unwrap()
-    })
-}
+mod common;
+use common::{coarse_basalt, coarse_block};
 
 fn params(threads: usize) -> LcmParams {
     let mut p = LcmParams {
@@ -39,9 +17,14 @@ fn params(threads: usize) -> LcmParams {
 }
 
 fn run(threads: usize) -> LcmResult {
-    run_lcm(&coarse(), block(), &params(threads), &mut |_| {})
-        .unwrap()
-        .0
+    run_lcm(
+        &coarse_basalt(),
+        coarse_block(),
+        &params(threads),
+        &mut |_| {},
+    )
+    .unwrap()
+    .0
 }
 
 #[test]
@@ -88,9 +71,9 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
 
 #[test]
 fn bad_scene_values_are_rejected_before_running() {
-    let material = coarse();
+    let material = coarse_basalt();
     let check = |p: LcmParams, field: &str| {
-        let e = match run_lcm(&material, block(), &p, &mut |_| {}) {
+        let e = match run_lcm(&material, coarse_block(), &p, &mut |_| {}) {
             Ok(_) => panic!("{field}: accepted"),
             Err(e) => e.to_string(),
         };

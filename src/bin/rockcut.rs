@@ -475,7 +475,9 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         return Err(e);
     }
     print_cut(&result);
-    write_file(&args.out.join("cut.json"), &to_json(&cut_summary(&result)))?;
+    let mut summary = cut_summary(&result);
+    summary["wall_time_s"] = started.elapsed().as_secs_f64().into();
+    write_file(&args.out.join("cut.json"), &to_json(&summary))?;
     for (k, pass) in result.passes.iter().enumerate() {
         write_csv(
             &args.out.join(format!("force_pass_{}.csv", k + 1)),
@@ -506,6 +508,8 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     }
     vtk::write_vtp(&args.out.join("particles.vtp"), &sim)?;
     vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), &sim)?;
+    let state = args.out.join("final_state.bin");
+    std::fs::write(&state, sim.to_bytes()).map_err(|e| Error::io(&state, e))?;
     print_written(&args.out, started);
     Ok(())
 }

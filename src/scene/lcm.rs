@@ -3,17 +3,15 @@
 //! the penetration and unloading with the disc kinematics. Measures normal force, work, broken
 //! bonds, the chips and the specific energy.
 
-use super::cutter::{Pass, Profile, outline};
-use super::toughness::count_modes;
-use crate::chips::{Debris, find_debris};
-use crate::contact::BondState;
+use super::cutter::{Pass, Profile};
+use crate::chips::Debris;
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
-use crate::math::{Real, Vec2};
+use crate::math::Real;
+use crate::rig::CuttingRig;
 use crate::sim::{SimConfig, Simulation};
-use crate::specimen::{Shape, Specimen};
-use crate::wall::Wall;
+use crate::specimen::Specimen;
 use serde::{Deserialize, Serialize};
 
 /// The cutting test. Defaults: the paper's 20 × 7 cm block, 8.4 mm tip, Rc 63.5 mm at
@@ -122,7 +120,8 @@ impl LcmParams {
         self.sim.validate()
     }
 
-    fn pass(&self) -> Pass {
+    /// The depth profile of one pass.
+    pub fn pass(&self) -> Pass {
         Pass {
             penetration_m: self.penetration_m,
             profile: self.profile,
@@ -135,7 +134,7 @@ impl LcmParams {
     }
 
     /// Flank height above the tip: deeper than the cut, so the rock never reaches its top.
-    fn tool_height_m(&self) -> Real {
+    pub(crate) fn tool_height_m(&self) -> Real {
         2.0 * self.penetration_m + self.tip_width_m
     }
 }
@@ -215,77 +214,32 @@ pub fn run_lcm(
     params: &LcmParams,
     on_event: &mut dyn FnMut(LcmEvent),
 ) -> Result<(LcmResult, Simulation)> {
-    let Shape::Rectangle { width_m, height_m } = specimen.shape else {
-        return Err(Error::invalid(
-            "specimen.shape",
-            "disk",
-            "a rectangular block for the LCM",
-        ));
-    };
-    params.validate(width_m, height_m)?;
-    let (kn, ks) = (material.kn(), material.ks());
-    let (lo, hi) = (Vec2::new(0.0, -height_m), Vec2::new(width_m, 0.0));
-    let fixed = vec![
-        Wall::new(
-            "bottom",
-            lo,
-            Vec2::new(hi.x, lo.y),
-            kn,
-            ks,
-            material.friction,
-        ),
-        Wall::new(
-            "right",
-            Vec2::new(hi.x, lo.y),
-            hi,
-            kn,
-            ks,
-            material.friction,
-        ),
-        Wall::new("left", Vec2::new(lo.x, hi.y), lo, kn, ks, material.friction),
-    ];
-    let fixed_walls = fixed.len();
-    let mut sim = specimen.simulation(material, fixed, params.sim.clone())?;
-    let anchored = anchored_particles(&sim, material);
-
-    let (x1, x2) = params.pass_positions(width_m);
-    let mut passes = Vec::new();
+    let mut rig = CuttingRig::new(material, specimen, params)?;
+    let (x1, x2) = params.pass_positions(rig.block_width_m());
     for (k, x) in [x1, x2].into_iter().enumerate() {
-        let broken_before = count_modes(&sim);
-        let pass = run_pass(&mut sim, material, params, x, &mut |p| {
-            on_event(LcmEvent::Point(k, p))
-        })?;
-        let broken_after = count_modes(&sim);
-        passes.push(PassResult {
-            broken_tension: broken_after.0 - broken_before.0,
-            broken_shear: broken_after.1 - broken_before.1,
-            ..pass
-        });
-        sim.truncate_walls(fixed_walls);
-        on_event(LcmEvent::PassDone(k, &sim, &debris_of(&sim, &anchored)));
+        rig.run_pass(x, &params.pass(), &mut |p| on_event(LcmEvent::Point(k, p)))?;
+        rig.end_pass();
+        on_event(LcmEvent::PassDone(k, rig.simulation(), rig.debris()));
     }
-
-    let debris = debris_of(&sim, &anchored);
-    let main_chip = debris.chips.iter().find(|c| {
-        c.particles.len() >= params.main_chip_min_particles
-            && c.centroid.x > x1
-            && c.centroid.x < x2
-    });
+    let passes = rig.passes();
+    let main_chip_area = rig.main_chip_area_m2();
     let total_work: Real = passes.iter().map(|p| p.work_j_per_m).sum();
+    let debris = rig.debris().clone();
     let chip_area = debris.chip_area_m2();
+    let sim = rig.into_simulation();
     let result = LcmResult {
         penetration_m: params.penetration_m,
         spacing_m: params.spacing_m,
         s_over_p: params.spacing_m / params.penetration_m,
         total_work_j_per_m: total_work,
-        chipping: if main_chip.is_some() {
+        chipping: if main_chip_area.is_some() {
             Chipping::MainChip
         } else {
             Chipping::IsolatedChippingGroove
         },
         chip_area_m2: chip_area,
-        main_chip_area_m2: main_chip.map(|c| c.area_m2),
-        specific_energy_j_per_m3: main_chip.map(|_| total_work / chip_area),
+        main_chip_area_m2: main_chip_area,
+        specific_energy_j_per_m3: main_chip_area.map(|_| total_work / chip_area),
         fines: debris.fines,
         fines_area_m2: debris.fines_area_m2,
         debris,
@@ -299,20 +253,6 @@ pub fn run_lcm(
     Ok((result, sim))
 }
 
-/// What has come loose: clusters of intact bonds holding no anchored particle.
-fn debris_of(sim: &Simulation, anchored: &[bool]) -> Debris {
-    let p = &sim.particles;
-    find_debris(
-        &p.pos,
-        &p.radius,
-        sim.contacts()
-            .iter()
-            .filter(|c| c.bond == BondState::Intact)
-            .map(|c| (c.i, c.j)),
-        anchored,
-    )
-}
-
 /// Particle groups for pictures: k for the k-th largest chip (from 1), 0 for everything else.
 pub fn picture_groups(particles: usize, debris: &Debris) -> Vec<u32> {
     let mut group = vec![0u32; particles];
@@ -322,96 +262,4 @@ pub fn picture_groups(particles: usize, debris: &Debris) -> Vec<u32> {
         }
     }
     group
-}
-
-/// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.
-fn anchored_particles(sim: &Simulation, material: &Material) -> Vec<bool> {
-    let p = &sim.particles;
-    let margin = 0.1 * material.radius_min_m;
-    p.pos
-        .iter()
-        .zip(&p.radius)
-        .map(|(c, r)| sim.walls.iter().any(|w| w.distance(*c) < r + margin))
-        .collect()
-}
-
-/// One pass of the cutter at `x`: placed touching the surface below it, driven along the
-/// depth profile, then the caller removes it.
-fn run_pass(
-    sim: &mut Simulation,
-    material: &Material,
-    params: &LcmParams,
-    x: Real,
-    on_point: &mut dyn FnMut(&ForcePoint),
-) -> Result<PassResult> {
-    let pass = params.pass();
-    // The surface under the tip: the highest particle top within the tip's reach.
-    let p = &sim.particles;
-    let half = 0.5 * params.tip_width_m;
-    let surface = p
-        .pos
-        .iter()
-        .zip(&p.radius)
-        .filter(|(c, r)| (c.x - x).abs() < half + **r)
-        .map(|(c, r)| c.y + r)
-        .fold(Real::NEG_INFINITY, Real::max);
-    if !surface.is_finite() {
-        return Err(Error::NoResult(format!(
-            "LCM: no rock under the cutter at x = {x} m"
-        )));
-    }
-    let first = sim.walls.len();
-    for (a, b) in outline(
-        x,
-        surface,
-        params.tip_width_m,
-        params.flank_angle(),
-        params.tool_height_m(),
-    ) {
-        let wall = Wall::new(
-            "cutter",
-            a,
-            b,
-            material.kn(),
-            material.ks(),
-            params.tool_friction,
-        );
-        sim.add_wall(wall)?;
-    }
-    let tool = first..sim.walls.len();
-    let start = sim.time_s();
-    let mut curve = Vec::new();
-    let mut peak = 0.0_f64;
-    let (mut force_sum, mut n) = (0.0, 0u64);
-    while sim.time_s() - start < pass.duration_s() {
-        let dt = sim.dt();
-        let tip = sim.walls[first + 1].a.y;
-        let target = surface - pass.depth_at(sim.time_s() - start + dt);
-        let velocity = Vec2::new(0.0, (target - tip) / dt);
-        for w in tool.clone() {
-            sim.walls[w].velocity = velocity;
-        }
-        sim.step()?;
-        force_sum += tool.clone().map(|w| sim.walls[w].force.y).sum::<Real>();
-        n += 1;
-        if n == params.record_every_steps {
-            let point = ForcePoint {
-                time_s: sim.time_s(),
-                penetration_m: surface - sim.walls[first + 1].a.y,
-                normal_force_n_per_m: force_sum / n as Real,
-            };
-            peak = peak.max(point.normal_force_n_per_m);
-            on_point(&point);
-            curve.push(point);
-            (force_sum, n) = (0.0, 0);
-        }
-    }
-    Ok(PassResult {
-        x_m: x,
-        peak_normal_force_n_per_m: peak,
-        work_j_per_m: tool.map(|w| sim.walls[w].work).sum(),
-        broken_tension: 0,
-        broken_shear: 0,
-        curve,
-    })
 }

@@ -3,6 +3,7 @@
 
 pub mod bts;
 pub mod cutter;
+pub mod description;
 pub mod lcm;
 pub mod toughness;
 pub mod ucs;

@@ -1,0 +1,589 @@
+//! The cutting rig: the LCM block with one active cutter that a host drives. The host sets the
+//! cutter's lateral position and its penetration, advances by a time interval, and reads force,
+//! work and chips back. `run_lcm` drives it along the disc profile; the C ABI and the FMU wrap
+//! exactly this object, so every front end measures the same way.
+
+use crate::chips::{Debris, find_debris};
+use crate::contact::BondState;
+use crate::error::{Error, Result, check_range};
+use crate::material::Material;
+use crate::math::{Real, Vec2};
+use crate::scene::cutter::{Pass, outline};
+use crate::scene::lcm::{ForcePoint, LcmParams, PassResult};
+use crate::scene::toughness::count_modes;
+use crate::sim::Simulation;
+use crate::specimen::{Shape, Specimen};
+use crate::wall::Wall;
+use serde::{Deserialize, Serialize};
+
+const STATE_MAGIC: &[u8; 8] = b"RCUTRIG\0";
+const STATE_VERSION: u32 = 1;
+
+/// The cutter's section and contact properties.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Tool {
+    tip_width_m: Real,
+    flank_angle_rad: Real,
+    /// Flank height above the tip.
+    height_m: Real,
+    friction: Real,
+}
+
+/// The cutter in the rock: its walls and the surface it measures penetration from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct ActiveCutter {
+    first_wall: usize,
+    /// Height of the rock surface under the tip when the cutter was placed (m).
+    surface_y: Real,
+}
+
+/// A pass in progress or done: its result so far and the counters it started from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct PassRecord {
+    result: PassResult,
+    breaks_before: (usize, usize),
+    /// Force summed over the steps since the last curve point.
+    force_sum: Real,
+    force_steps: u64,
+}
+
+/// What the rig reads out after an advance (forces per metre of depth, energies in J per metre,
+/// as everywhere in the 2D model: see `math::DEPTH_M`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RigOutputs {
+    /// The time advanced to (s); the simulation's own clock is within half a step of it.
+    pub time_s: Real,
+    /// Lateral position of the active cutter (m from the block's left side).
+    pub lateral_position_m: Real,
+    /// Depth of the cutter tip below the surface it started from (m; negative above it).
+    pub penetration_m: Real,
+    /// Vertical force of the rock on the active cutter at the last step (N).
+    pub normal_force_n: Real,
+    /// The same force averaged over the last advance (N).
+    pub mean_normal_force_n: Real,
+    /// Work of all cutters so far (J).
+    pub work_j: Real,
+    /// Area of all detached bonded clusters (m²).
+    pub chip_area_m2: Real,
+    /// Area of the main chip between the outermost passes (m²); 0 when none formed.
+    pub main_chip_area_m2: Real,
+    pub has_main_chip: bool,
+    /// Work / chip area (J/m³) when a main chip formed, else 0.
+    pub specific_energy_j_per_m3: Real,
+    pub broken_bonds: u64,
+    pub broken_tension: u64,
+    pub broken_shear: u64,
+    pub kinetic_energy_j: Real,
+    /// False once a step has diverged; the rig then refuses to advance.
+    pub stable: bool,
+    pub passes: u64,
+    pub steps: u64,
+}
+
+/// The LCM block with fixed side and bottom walls and at most one cutter in it.
+#[derive(Serialize, Deserialize)]
+pub struct CuttingRig {
+    sim: Simulation,
+    tool: Tool,
+    block_width_m: Real,
+    /// Deepest penetration the tool's flanks allow (m).
+    max_penetration_m: Real,
+    fixed_walls: usize,
+    anchored: Vec<bool>,
+    record_every_steps: u64,
+    main_chip_min_particles: usize,
+    passes: Vec<PassRecord>,
+    cutter: Option<ActiveCutter>,
+    lateral_position_m: Real,
+    /// The penetration the tip was last driven to.
+    penetration_m: Real,
+    /// The time the host has advanced to (the simulation's clock, a whole number of steps,
+    /// stays within half a step of it, without drift over many advances).
+    clock_s: Real,
+    mean_force_n: Real,
+    debris: Debris,
+    diverged: Option<String>,
+}
+
+impl CuttingRig {
+    /// The block of `specimen` (top surface at y = 0, x from 0 to its width) with fixed walls,
+    /// no cutter yet. `params` gives the tool (tip, flanks, friction), the recording and the
+    /// numerical settings; its penetration sizes the flanks, so penetrations up to twice it are
+    /// allowed.
+    pub fn new(material: &Material, specimen: &Specimen, params: &LcmParams) -> Result<Self> {
+        let Shape::Rectangle { width_m, height_m } = specimen.shape else {
+            return Err(Error::invalid(
+                "specimen.shape",
+                "disk",
+                "a rectangular block for the LCM",
+            ));
+        };
+        params.validate(width_m, height_m)?;
+        let (kn, ks, mu) = (material.kn(), material.ks(), material.friction);
+        let (lo, hi) = (Vec2::new(0.0, -height_m), Vec2::new(width_m, 0.0));
+        let fixed = vec![
+            Wall::new("bottom", lo, Vec2::new(hi.x, lo.y), kn, ks, mu),
+            Wall::new("right", Vec2::new(hi.x, lo.y), hi, kn, ks, mu),
+            Wall::new("left", Vec2::new(lo.x, hi.y), lo, kn, ks, mu),
+        ];
+        let fixed_walls = fixed.len();
+        let sim = specimen.simulation(material, fixed, params.sim.clone())?;
+        let anchored = anchored_particles(&sim, material);
+        let mut rig = CuttingRig {
+            tool: Tool {
+                tip_width_m: params.tip_width_m,
+                flank_angle_rad: params.flank_angle_deg.to_radians(),
+                height_m: params.tool_height_m(),
+                friction: params.tool_friction,
+            },
+            block_width_m: width_m,
+            max_penetration_m: 2.0 * params.penetration_m,
+            fixed_walls,
+            anchored,
+            record_every_steps: params.record_every_steps,
+            main_chip_min_particles: params.main_chip_min_particles,
+            passes: Vec::new(),
+            cutter: None,
+            lateral_position_m: Real::NAN,
+            penetration_m: 0.0,
+            clock_s: 0.0,
+            mean_force_n: 0.0,
+            debris: Debris::default(),
+            diverged: None,
+            sim,
+        };
+        rig.update_debris();
+        Ok(rig)
+    }
+
+    /// Places the cutter at `x_m`, its tip at the current penetration below the surface there
+    /// (≤ 0: above it). A cutter in the rock must first be lifted out (penetration ≤ 0); moving
+    /// it ends its pass, and the next pass starts at `x_m`. The same position: no change.
+    pub fn set_lateral_position(&mut self, x_m: Real) -> Result<()> {
+        let half =
+            0.5 * self.tool.tip_width_m + self.tool.height_m * self.tool.flank_angle_rad.tan();
+        check_range(
+            "lateral_position_m",
+            x_m,
+            half,
+            self.block_width_m - half,
+            &format!(
+                "{half:.4} to {:.4} m (the whole cutter inside the block)",
+                self.block_width_m - half
+            ),
+        )?;
+        if self.cutter.is_some() && x_m == self.lateral_position_m {
+            return Ok(());
+        }
+        if self.cutter.is_some() && self.penetration_m > 0.0 {
+            return Err(Error::invalid(
+                "lateral_position_m",
+                x_m,
+                &format!(
+                    "the current position {} m while the cutter is in the rock (penetration \
+                     {:.6} m > 0): lift it out first",
+                    self.lateral_position_m, self.penetration_m
+                ),
+            ));
+        }
+        self.end_pass();
+        self.place_cutter(x_m)?;
+        self.update_debris();
+        Ok(())
+    }
+
+    /// Advances by `interval_s`, the tip's penetration moving linearly from where it was to
+    /// `penetration_m` over the interval: over many calls, the piecewise-linear path through
+    /// the commanded points. Whole time steps: the simulation's clock stays within half a step
+    /// of the rig's.
+    pub fn advance(&mut self, interval_s: Real, penetration_m: Real) -> Result<u64> {
+        check_range("interval_s", interval_s, 1e-12, 1e3, "1e-12 to 1000 s")?;
+        check_range(
+            "penetration_m",
+            penetration_m,
+            -1.0,
+            self.max_penetration_m,
+            &format!(
+                "−1 to {} m (twice the scene's penetration, the flanks' reach)",
+                self.max_penetration_m
+            ),
+        )?;
+        if self.cutter.is_none() && penetration_m != self.penetration_m {
+            return Err(Error::invalid(
+                "penetration_m",
+                penetration_m,
+                "unchanged until a lateral position has placed the cutter",
+            ));
+        }
+        let (t0, start) = (self.clock_s, self.penetration_m);
+        // A step ending past the interval's end (by under half a step) continues along the
+        // segment: clamping it would kick the tip at every communication point.
+        let steps = self.advance_along(interval_s, &|t| {
+            start + (penetration_m - start) * ((t - t0) / interval_s)
+        })?;
+        self.penetration_m = penetration_m;
+        Ok(steps)
+    }
+
+    /// Advances by `interval_s` with the tip at `depth_at(t)` below the surface at the end of
+    /// each step ending at time `t` (the rig's clock): any depth profile a host wants.
+    pub fn advance_along(
+        &mut self,
+        interval_s: Real,
+        depth_at: &dyn Fn(Real) -> Real,
+    ) -> Result<u64> {
+        check_range("interval_s", interval_s, 1e-12, 1e3, "1e-12 to 1000 s")?;
+        let t_end = self.clock_s + interval_s;
+        let steps = self.drive(
+            &|sim: &Simulation| sim.time_s() + 0.5 * sim.dt() < t_end,
+            &|t, dt| depth_at(t + dt),
+            &mut |_| {},
+        )?;
+        self.clock_s = t_end;
+        if self.cutter.is_some() {
+            self.penetration_m = depth_at(t_end);
+        }
+        self.update_debris();
+        Ok(steps)
+    }
+
+    /// One whole pass at `x_m` along `pass`'s depth profile, as the LCM runs it; ends with the
+    /// cutter back at the surface (still in place: the next position or `end_pass` removes it).
+    pub fn run_pass(
+        &mut self,
+        x_m: Real,
+        pass: &Pass,
+        on_point: &mut dyn FnMut(&ForcePoint),
+    ) -> Result<u64> {
+        pass.validate()?;
+        self.set_lateral_position(x_m)?;
+        let start = self.sim.time_s();
+        let duration = pass.duration_s();
+        let steps = self.drive(
+            &|sim: &Simulation| sim.time_s() - start < duration,
+            &|t, dt| pass.depth_at(t - start + dt),
+            on_point,
+        )?;
+        self.penetration_m = pass.depth_at(self.sim.time_s() - start);
+        self.clock_s = self.sim.time_s();
+        self.update_debris();
+        Ok(steps)
+    }
+
+    /// Removes the cutter, closing its pass (its work stays counted).
+    pub fn end_pass(&mut self) {
+        if self.cutter.is_some() {
+            self.close_pass_record();
+            self.cutter = None;
+            self.sim.truncate_walls(self.fixed_walls);
+            self.penetration_m = 0.0;
+            self.update_debris();
+        }
+    }
+
+    /// The readings after the last call.
+    pub fn outputs(&self) -> RigOutputs {
+        let main = self.main_chip_area_m2();
+        let work = self.work_j();
+        let (tension, shear) = count_modes(&self.sim);
+        let chip_area = self.debris.chip_area_m2();
+        RigOutputs {
+            time_s: self.clock_s,
+            lateral_position_m: self.lateral_position_m,
+            penetration_m: self.penetration_m,
+            normal_force_n: self.tool_force(),
+            mean_normal_force_n: self.mean_force_n,
+            work_j: work,
+            chip_area_m2: chip_area,
+            main_chip_area_m2: main.unwrap_or(0.0),
+            has_main_chip: main.is_some(),
+            specific_energy_j_per_m3: main.map_or(0.0, |_| work / chip_area),
+            broken_bonds: (tension + shear) as u64,
+            broken_tension: tension as u64,
+            broken_shear: shear as u64,
+            kinetic_energy_j: self.sim.ledger.kinetic,
+            stable: self.diverged.is_none(),
+            passes: self.passes.len() as u64,
+            steps: self.sim.step_count(),
+        }
+    }
+
+    /// Every pass so far, the active one with its values up to now.
+    pub fn passes(&self) -> Vec<PassResult> {
+        let mut out: Vec<PassResult> = self.passes.iter().map(|p| p.result.clone()).collect();
+        if let (Some(last), Some(record)) = (out.last_mut(), self.passes.last())
+            && self.cutter.is_some()
+        {
+            *last = self.live_result(record);
+        }
+        out
+    }
+
+    /// What has come loose so far.
+    pub fn debris(&self) -> &Debris {
+        &self.debris
+    }
+
+    /// Area of the main chip: the largest chip of at least `main_chip_min_particles` whose
+    /// centroid lies strictly between the outermost passes.
+    pub fn main_chip_area_m2(&self) -> Option<Real> {
+        let xs = self.passes.iter().map(|p| p.result.x_m);
+        let lo = xs.clone().fold(Real::INFINITY, Real::min);
+        let hi = xs.fold(Real::NEG_INFINITY, Real::max);
+        self.debris
+            .chips
+            .iter()
+            .find(|c| {
+                c.particles.len() >= self.main_chip_min_particles
+                    && c.centroid.x > lo
+                    && c.centroid.x < hi
+            })
+            .map(|c| c.area_m2)
+    }
+
+    /// Work of all cutters so far (J per m depth).
+    pub fn work_j(&self) -> Real {
+        self.passes().iter().map(|p| p.work_j_per_m).sum()
+    }
+
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The simulation inside, for a caller that is done with the rig.
+    pub fn into_simulation(self) -> Simulation {
+        self.sim
+    }
+
+    pub fn block_width_m(&self) -> Real {
+        self.block_width_m
+    }
+
+    /// The whole rig as a versioned, pointer-free byte blob.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = STATE_MAGIC.to_vec();
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        out.extend(bincode::serialize(self).expect("the rig state always serializes"));
+        out
+    }
+
+    /// Restores a rig from [`CuttingRig::to_bytes`] with a pool of `threads` (results do not
+    /// depend on it).
+    pub fn from_bytes(bytes: &[u8], threads: usize) -> Result<CuttingRig> {
+        let bad = |detail: &str| Error::Parse {
+            what: "cutting rig state".into(),
+            detail: detail.to_string(),
+        };
+        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
+            return Err(bad("not a rockcut rig state (bad magic bytes)"));
+        }
+        let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+        if version != STATE_VERSION {
+            return Err(bad(&format!(
+                "state format version {version}, this build reads version {STATE_VERSION}"
+            )));
+        }
+        let mut rig: CuttingRig =
+            bincode::deserialize(&bytes[12..]).map_err(|e| bad(&e.to_string()))?;
+        rig.sim.after_deserialize(threads)?;
+        let walls = rig.sim.walls.len();
+        let cutter_ok = rig
+            .cutter
+            .is_none_or(|c| c.first_wall == rig.fixed_walls && walls > c.first_wall + 1);
+        if rig.anchored.len() != rig.sim.particles.len() || !cutter_ok {
+            return Err(bad("inconsistent rig and simulation"));
+        }
+        Ok(rig)
+    }
+
+    /// Steps while `go_on` holds, setting the cutter's velocity each step so its tip lands at
+    /// `depth_at(time, dt)` below the surface at the end of the step, and records the force.
+    fn drive(
+        &mut self,
+        go_on: &dyn Fn(&Simulation) -> bool,
+        depth_at: &dyn Fn(Real, Real) -> Real,
+        on_point: &mut dyn FnMut(&ForcePoint),
+    ) -> Result<u64> {
+        if let Some(cause) = &self.diverged {
+            return Err(Error::Diverged {
+                step: self.sim.step_count(),
+                time_s: self.sim.time_s(),
+                cause: format!("an earlier step already diverged: {cause}"),
+            });
+        }
+        let mut steps = 0;
+        let mut force_sum = 0.0;
+        while go_on(&self.sim) {
+            let dt = self.sim.dt();
+            if let Some(cutter) = self.cutter {
+                let depth = depth_at(self.sim.time_s(), dt);
+                if !(depth.is_finite() && depth < self.tool.height_m) {
+                    return Err(Error::invalid(
+                        "penetration_m",
+                        depth,
+                        &format!(
+                            "finite and less than the flank height {} m",
+                            self.tool.height_m
+                        ),
+                    ));
+                }
+                let tip = self.sim.walls[cutter.first_wall + 1].a.y;
+                let target = cutter.surface_y - depth;
+                let velocity = Vec2::new(0.0, (target - tip) / dt);
+                for wall in &mut self.sim.walls[cutter.first_wall..] {
+                    wall.velocity = velocity;
+                }
+            }
+            if let Err(e) = self.sim.step() {
+                self.diverged = Some(e.to_string());
+                return Err(e);
+            }
+            steps += 1;
+            let force = self.tool_force();
+            force_sum += force;
+            if let Some(point) = self.record(force) {
+                on_point(&point);
+            }
+        }
+        if steps > 0 {
+            self.mean_force_n = force_sum / steps as Real;
+        }
+        Ok(steps)
+    }
+
+    /// Adds the force of this step to the active pass's curve; the new point, if one is due.
+    fn record(&mut self, force: Real) -> Option<ForcePoint> {
+        let (Some(cutter), Some(record)) = (self.cutter, self.passes.last_mut()) else {
+            return None;
+        };
+        record.force_sum += force;
+        record.force_steps += 1;
+        if record.force_steps == self.record_every_steps {
+            let point = ForcePoint {
+                time_s: self.sim.time_s(),
+                penetration_m: cutter.surface_y - self.sim.walls[cutter.first_wall + 1].a.y,
+                normal_force_n_per_m: record.force_sum / record.force_steps as Real,
+            };
+            let result = &mut record.result;
+            result.peak_normal_force_n_per_m = result
+                .peak_normal_force_n_per_m
+                .max(point.normal_force_n_per_m);
+            result.curve.push(point);
+            (record.force_sum, record.force_steps) = (0.0, 0);
+            return Some(point);
+        }
+        None
+    }
+
+    /// Vertical force of the rock on the active cutter (N per m depth); 0 without a cutter.
+    fn tool_force(&self) -> Real {
+        self.cutter.map_or(0.0, |c| {
+            self.sim.walls[c.first_wall..]
+                .iter()
+                .map(|w| w.force.y)
+                .sum()
+        })
+    }
+
+    /// The cutter's tip goes the current penetration below the surface at `x`: the highest
+    /// particle top within the tip's reach now, so placing it never overlaps a particle. (Rock
+    /// that an earlier pass lifted, or a fragment over `x`, thus moves the reference; measuring
+    /// from the original surface instead would place the tip inside lifted rock.)
+    fn place_cutter(&mut self, x: Real) -> Result<()> {
+        let p = &self.sim.particles;
+        let half = 0.5 * self.tool.tip_width_m;
+        let surface = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .filter(|(c, r)| (c.x - x).abs() < half + **r)
+            .map(|(c, r)| c.y + r)
+            .fold(Real::NEG_INFINITY, Real::max);
+        if !surface.is_finite() {
+            return Err(Error::NoResult(format!(
+                "LCM: no rock under the cutter at x = {x} m"
+            )));
+        }
+        let first_wall = self.sim.walls.len();
+        let (kn, ks) = (self.sim.material.kn(), self.sim.material.ks());
+        let tool = self.tool;
+        for (a, b) in outline(
+            x,
+            surface - self.penetration_m,
+            tool.tip_width_m,
+            tool.flank_angle_rad,
+            tool.height_m,
+        ) {
+            self.sim
+                .add_wall(Wall::new("cutter", a, b, kn, ks, tool.friction))?;
+        }
+        self.cutter = Some(ActiveCutter {
+            first_wall,
+            surface_y: surface,
+        });
+        self.lateral_position_m = x;
+        self.passes.push(PassRecord {
+            result: PassResult {
+                x_m: x,
+                peak_normal_force_n_per_m: 0.0,
+                work_j_per_m: 0.0,
+                broken_tension: 0,
+                broken_shear: 0,
+                curve: Vec::new(),
+            },
+            breaks_before: count_modes(&self.sim),
+            force_sum: 0.0,
+            force_steps: 0,
+        });
+        Ok(())
+    }
+
+    /// The active pass's result with its work and broken bonds up to now.
+    fn live_result(&self, record: &PassRecord) -> PassResult {
+        let (tension, shear) = count_modes(&self.sim);
+        let work = self.cutter.map_or(record.result.work_j_per_m, |c| {
+            self.sim.walls[c.first_wall..].iter().map(|w| w.work).sum()
+        });
+        PassResult {
+            work_j_per_m: work,
+            broken_tension: tension - record.breaks_before.0,
+            broken_shear: shear - record.breaks_before.1,
+            ..record.result.clone()
+        }
+    }
+
+    /// Freezes the active pass's values before its cutter is removed.
+    fn close_pass_record(&mut self) {
+        if let Some(record) = self.passes.last() {
+            let closed = self.live_result(record);
+            if let Some(record) = self.passes.last_mut() {
+                record.result = closed;
+            }
+        }
+    }
+
+    fn update_debris(&mut self) {
+        let p = &self.sim.particles;
+        self.debris = find_debris(
+            &p.pos,
+            &p.radius,
+            self.sim
+                .contacts()
+                .iter()
+                .filter(|c| c.bond == BondState::Intact)
+                .map(|c| (c.i, c.j)),
+            &self.anchored,
+        );
+    }
+}
+
+/// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.
+fn anchored_particles(sim: &Simulation, material: &Material) -> Vec<bool> {
+    let p = &sim.particles;
+    let margin = 0.1 * material.radius_min_m;
+    p.pos
+        .iter()
+        .zip(&p.radius)
+        .map(|(c, r)| sim.walls.iter().any(|w| w.distance(*c) < r + margin))
+        .collect()
+}

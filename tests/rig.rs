@@ -1,0 +1,153 @@
+//! The cutting rig driven step by step, as the C ABI and the FMU drive it: it follows the
+//! commanded penetration, its state round-trips through bytes bit-identically, it does not
+//! depend on the thread count, and it refuses commands it cannot carry out.
+
+use rockcut::rig::CuttingRig;
+use rockcut::scene::lcm::LcmParams;
+
+mod common;
+use common::{coarse_basalt, coarse_block};
+
+fn params(threads: usize) -> LcmParams {
+    let mut p = LcmParams {
+        spacing_m: 0.03,
+        rate_scale: 200.0,
+        ..LcmParams::default()
+    };
+    p.sim.threads = threads;
+    p
+}
+
+fn rig(threads: usize) -> CuttingRig {
+    CuttingRig::new(&coarse_basalt(), coarse_block(), &params(threads)).unwrap()
+}
+
+/// The elastic start of pass 1, driven along the exact disc profile and along its samples every
+/// `h` seconds joined by straight lines (as an FMU master does). The tip paths differ by at most
+/// `h²/8 · max|d''|`; the cutter's work, an integral of the force along the path, converges
+/// to the exact profile's as h shrinks. (The force at one instant does not: it carries a floor
+/// of ~1e-4 from the few bonds the block sheds along its fixed walls as it settles, whose
+/// timing the tiny path difference shifts.)
+#[test]
+fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
+    // Slow enough that the cutter does not break bonds on impact.
+    let slow = LcmParams {
+        rate_scale: 5.0,
+        ..params(1)
+    };
+    let rig = || CuttingRig::new(&coarse_basalt(), coarse_block(), &slow).unwrap();
+    let pass = slow.pass();
+    let x = 0.03;
+    // The first break under the cutter on the exact profile bounds the elastic phase.
+    let mut probe = rig();
+    probe.set_lateral_position(x).unwrap();
+    let under_cutter =
+        |b: &rockcut::contact::BondBreak| (b.position.x - x).abs() < 0.02 && b.position.y > -0.01;
+    while !probe.simulation().breaks.iter().any(under_cutter) {
+        probe
+            .advance_along(pass.duration_s() / 2000.0, &|t| pass.depth_at(t))
+            .unwrap();
+    }
+    let t_elastic = 0.8 * probe.outputs().time_s;
+
+    let mut exact = rig();
+    exact.set_lateral_position(x).unwrap();
+    exact
+        .advance_along(t_elastic, &|t| pass.depth_at(t))
+        .unwrap();
+    let reference = exact.outputs();
+    assert!(!exact.simulation().breaks.iter().any(under_cutter));
+    assert!(reference.work_j > 0.0, "{reference:?}");
+
+    let mut errors = Vec::new();
+    for divisions in [8, 32, 128] {
+        let h = t_elastic / divisions as f64;
+        let mut sampled = rig();
+        sampled.set_lateral_position(x).unwrap();
+        for k in 1..=divisions {
+            sampled.advance(h, pass.depth_at(k as f64 * h)).unwrap();
+        }
+        let out = sampled.outputs();
+        assert_eq!(out.broken_bonds, reference.broken_bonds);
+        assert!((out.time_s - reference.time_s).abs() < 1e-15);
+        let error = (out.work_j - reference.work_j).abs() / reference.work_j;
+        println!(
+            "h = {h:.3e} s: work {:.6e} J vs {:.6e} J exact (relative {error:.1e}), force \
+             {:.6e} N vs {:.6e} N",
+            out.work_j, reference.work_j, out.normal_force_n, reference.normal_force_n
+        );
+        errors.push(error);
+    }
+    assert!(errors[0] < 1e-2, "{errors:?}");
+    assert!(
+        errors[2] < errors[0] / 4.0,
+        "h / 16 should cut the work error: {errors:?}"
+    );
+}
+
+#[test]
+fn the_rig_state_round_trips_bit_identically_and_threads_do_not_matter() {
+    let pass = params(1).pass();
+    let h = pass.duration_s() / 40.0;
+    let mut a = rig(1);
+    a.set_lateral_position(0.03).unwrap();
+    for k in 1..=10 {
+        a.advance(h, pass.depth_at(k as f64 * h)).unwrap();
+    }
+    let saved = a.to_bytes();
+    let mut b = CuttingRig::from_bytes(&saved, 2).unwrap();
+    for rig in [&mut a, &mut b] {
+        for k in 11..=30 {
+            rig.advance(h, pass.depth_at(k as f64 * h)).unwrap();
+        }
+    }
+    let (oa, ob) = (a.outputs(), b.outputs());
+    assert!(oa.broken_bonds > 0, "the cut broke bonds: {oa:?}");
+    assert_eq!(oa, ob);
+    let b_as_one_thread = CuttingRig::from_bytes(&b.to_bytes(), 1).unwrap();
+    assert!(
+        a.to_bytes() == b_as_one_thread.to_bytes(),
+        "the whole states agree"
+    );
+
+    let mut c = rig(2);
+    c.set_lateral_position(0.03).unwrap();
+    for k in 1..=30 {
+        c.advance(h, pass.depth_at(k as f64 * h)).unwrap();
+    }
+    assert_eq!(c.outputs(), oa, "2 threads from the start");
+
+    let mut corrupt = saved.clone();
+    corrupt.truncate(saved.len() / 2);
+    assert!(CuttingRig::from_bytes(&corrupt, 1).is_err());
+    assert!(CuttingRig::from_bytes(b"not a state at all", 1).is_err());
+}
+
+#[test]
+fn the_rig_refuses_what_it_cannot_do() {
+    let mut r = rig(1);
+    let message = |e: rockcut::Error| e.to_string();
+    let e = message(r.advance(1e-4, 0.001).unwrap_err());
+    assert!(e.contains("penetration_m"), "{e}");
+    let e = message(r.set_lateral_position(0.0).unwrap_err());
+    assert!(e.contains("lateral_position_m"), "{e}");
+    let e = message(r.set_lateral_position(f64::NAN).unwrap_err());
+    assert!(e.contains("lateral_position_m"), "{e}");
+    r.set_lateral_position(0.03).unwrap();
+    for bad in [f64::NAN, 0.0, -1.0, f64::INFINITY] {
+        let e = message(r.advance(bad, 0.0).unwrap_err());
+        assert!(e.contains("interval_s"), "{bad}: {e}");
+    }
+    let e = message(r.advance(1e-4, 0.009).unwrap_err());
+    assert!(
+        e.contains("penetration_m"),
+        "deeper than the flanks reach: {e}"
+    );
+    r.advance(2e-4, 0.001).unwrap();
+    let e = message(r.set_lateral_position(0.05).unwrap_err());
+    assert!(e.contains("lift it out first"), "{e}");
+    r.advance(2e-4, 0.0).unwrap();
+    r.set_lateral_position(0.05).unwrap();
+    assert_eq!(r.outputs().passes, 2);
+    assert!(r.outputs().stable);
+}
