@@ -17,6 +17,7 @@
 #![deny(unsafe_code)]
 
 pub mod calibrate;
+pub mod capi;
 pub mod chips;
 pub mod contact;
 pub mod energy;

@@ -8,7 +8,7 @@ use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
-use crate::scene::cutter::{Pass, outline};
+use crate::scene::cutter::{Pass, Profile, outline};
 use crate::scene::lcm::{ForcePoint, LcmParams, PassResult};
 use crate::scene::toughness::count_modes;
 use crate::sim::Simulation;
@@ -45,6 +45,63 @@ struct PassRecord {
     /// Force summed over the steps since the last curve point.
     force_sum: Real,
     force_steps: u64,
+}
+
+/// A `Pass` in a form bincode can read back (the scene format tags `Profile` internally,
+/// which needs a self-describing format).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct PassState {
+    penetration_m: Real,
+    rate_scale: Real,
+    profile: ProfileState,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+enum ProfileState {
+    Disc { radius_m: Real, speed_m_per_s: Real },
+    ConstantSpeed { speed_m_per_s: Real },
+}
+
+impl From<Pass> for PassState {
+    fn from(p: Pass) -> Self {
+        PassState {
+            penetration_m: p.penetration_m,
+            rate_scale: p.rate_scale,
+            profile: match p.profile {
+                Profile::Disc {
+                    cutter_radius_m,
+                    translational_speed_m_per_s,
+                } => ProfileState::Disc {
+                    radius_m: cutter_radius_m,
+                    speed_m_per_s: translational_speed_m_per_s,
+                },
+                Profile::ConstantSpeed { speed_m_per_s } => {
+                    ProfileState::ConstantSpeed { speed_m_per_s }
+                }
+            },
+        }
+    }
+}
+
+impl From<PassState> for Pass {
+    fn from(p: PassState) -> Self {
+        Pass {
+            penetration_m: p.penetration_m,
+            rate_scale: p.rate_scale,
+            profile: match p.profile {
+                ProfileState::Disc {
+                    radius_m,
+                    speed_m_per_s,
+                } => Profile::Disc {
+                    cutter_radius_m: radius_m,
+                    translational_speed_m_per_s: speed_m_per_s,
+                },
+                ProfileState::ConstantSpeed { speed_m_per_s } => {
+                    Profile::ConstantSpeed { speed_m_per_s }
+                }
+            },
+        }
+    }
 }
 
 /// What the rig reads out after an advance (forces per metre of depth, energies in J per metre,
@@ -92,6 +149,9 @@ pub struct CuttingRig {
     anchored: Vec<bool>,
     record_every_steps: u64,
     main_chip_min_particles: usize,
+    /// The scene's two pass positions and depth profile, for hosts that drive an LCM.
+    planned_passes: [Real; 2],
+    pass_profile: PassState,
     passes: Vec<PassRecord>,
     cutter: Option<ActiveCutter>,
     lateral_position_m: Real,
@@ -141,6 +201,8 @@ impl CuttingRig {
             fixed_walls,
             anchored,
             record_every_steps: params.record_every_steps,
+            planned_passes: params.pass_positions(width_m).into(),
+            pass_profile: params.pass().into(),
             main_chip_min_particles: params.main_chip_min_particles,
             passes: Vec::new(),
             cutter: None,
@@ -353,6 +415,16 @@ impl CuttingRig {
     /// The simulation inside, for a caller that is done with the rig.
     pub fn into_simulation(self) -> Simulation {
         self.sim
+    }
+
+    /// The scene's pass positions `x1` and `x1 + s` (m from the block's left side).
+    pub fn planned_passes(&self) -> [Real; 2] {
+        self.planned_passes
+    }
+
+    /// The scene's depth profile of one pass (Eq. 5–6 or constant speed, rate-scaled).
+    pub fn pass_profile(&self) -> Pass {
+        self.pass_profile.into()
     }
 
     pub fn block_width_m(&self) -> Real {

@@ -1,0 +1,145 @@
+//! The scene as a C struct: the twin of `scene::description::Scene` with the settings a C
+//! host sets, and the disc-cutter depth profile a host drives a rig along.
+
+use super::{Failure, call, in_str, rockcut_status, write_out};
+use crate::scene::cutter::Profile;
+use crate::scene::description::{MaterialChoice, Scene};
+use crate::scene::lcm::LcmParams;
+use std::ffi::c_char;
+use std::path::PathBuf;
+
+/// The settings of a cutting scene (SI units). Fill it with `rockcut_scene_default`, change
+/// what you need, and pass it by pointer; the library copies what it uses.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct rockcut_scene {
+    /// `sizeof(rockcut_scene)`, set by `rockcut_scene_default`: a host built against another
+    /// layout of this struct is told so instead of being misread.
+    pub struct_size: usize,
+    /// A built-in material name ("idaho-basalt") or a material file (.toml/.json); NULL: the
+    /// default. Copied during the call.
+    pub material: *const c_char,
+    /// Grain-size factor: radii and bond strengths × F; 1 is the paper's resolution (0.2–10).
+    pub grain_scale: f64,
+    pub block_width_m: f64,
+    pub block_height_m: f64,
+    /// Seed of the block generator.
+    pub seed: u64,
+    /// Penetration p of a pass (m); a driven rig accepts up to 2p.
+    pub penetration_m: f64,
+    /// Spacing s between the two passes of `rockcut_cut_run` (m).
+    pub spacing_m: f64,
+    pub tip_width_m: f64,
+    /// Flank inclination from the vertical (degrees).
+    pub flank_angle_deg: f64,
+    /// Disc radius Rc of the Eq. 5–6 depth profile (m).
+    pub cutter_radius_m: f64,
+    /// Translational speed of the disc (m/s).
+    pub translational_speed_m_per_s: f64,
+    /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1).
+    pub rate_scale: f64,
+    /// PFC local damping α in [0, 1).
+    pub damping: f64,
+    /// Friction coefficient between cutter and rock.
+    pub tool_friction: f64,
+    /// Worker threads of the simulation (1–256; results do not depend on it).
+    pub threads: u32,
+    /// A saved block specimen (JSON, from `rockcut generate`) to use instead of generating one;
+    /// NULL: generate from the seed.
+    pub specimen_file: *const c_char,
+    /// A folder where generated blocks are kept and reused; NULL: no cache.
+    pub specimen_cache: *const c_char,
+}
+
+/// Fills `scene` with the defaults: idaho-basalt at grain scale 2 in the paper's 20 × 7 cm
+/// block, p = 4 mm, s = 40 mm, 8.4 mm tip, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread.
+#[unsafe(no_mangle)]
+pub extern "C" fn rockcut_scene_default(scene: *mut rockcut_scene) -> rockcut_status {
+    call("rockcut_scene_default", || {
+        write_out(scene, rockcut_scene::default(), "scene")
+    })
+}
+
+impl Default for rockcut_scene {
+    /// What `rockcut_scene_default` writes.
+    fn default() -> Self {
+        to_c(&Scene::default())
+    }
+}
+
+/// The C struct of a scene (strings left NULL: they cannot outlive the call).
+fn to_c(s: &Scene) -> rockcut_scene {
+    let (cutter_radius_m, translational_speed_m_per_s) = match s.lcm.profile {
+        Profile::Disc {
+            cutter_radius_m,
+            translational_speed_m_per_s,
+        } => (cutter_radius_m, translational_speed_m_per_s),
+        Profile::ConstantSpeed { .. } => (0.0635, 0.254),
+    };
+    rockcut_scene {
+        struct_size: std::mem::size_of::<rockcut_scene>(),
+        material: std::ptr::null(),
+        grain_scale: s.grain_scale,
+        block_width_m: s.block_width_m,
+        block_height_m: s.block_height_m,
+        seed: s.seed,
+        penetration_m: s.lcm.penetration_m,
+        spacing_m: s.lcm.spacing_m,
+        tip_width_m: s.lcm.tip_width_m,
+        flank_angle_deg: s.lcm.flank_angle_deg,
+        cutter_radius_m,
+        translational_speed_m_per_s,
+        rate_scale: s.lcm.rate_scale,
+        damping: s.lcm.sim.damping,
+        tool_friction: s.lcm.tool_friction,
+        threads: s.lcm.sim.threads as u32,
+        specimen_file: std::ptr::null(),
+        specimen_cache: std::ptr::null(),
+    }
+}
+
+/// The scene a C struct describes, validated.
+pub(crate) fn scene_from_c(c: &rockcut_scene) -> Result<Scene, Failure> {
+    let expected = std::mem::size_of::<rockcut_scene>();
+    if c.struct_size != expected {
+        return Err(Failure::new(
+            rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT,
+            format!(
+                "invalid value for `scene.struct_size`: {} (allowed: {expected}, this library's \
+                 sizeof(rockcut_scene); fill the struct with rockcut_scene_default)",
+                c.struct_size
+            ),
+        ));
+    }
+    let defaults = Scene::default();
+    let mut lcm = LcmParams {
+        penetration_m: c.penetration_m,
+        spacing_m: c.spacing_m,
+        tip_width_m: c.tip_width_m,
+        flank_angle_deg: c.flank_angle_deg,
+        profile: Profile::Disc {
+            cutter_radius_m: c.cutter_radius_m,
+            translational_speed_m_per_s: c.translational_speed_m_per_s,
+        },
+        rate_scale: c.rate_scale,
+        tool_friction: c.tool_friction,
+        ..defaults.lcm.clone()
+    };
+    lcm.sim.damping = c.damping;
+    lcm.sim.threads = c.threads as usize;
+    let scene = Scene {
+        material: match in_str(c.material, "scene.material")? {
+            Some(name) => MaterialChoice::Named(name),
+            None => defaults.material.clone(),
+        },
+        grain_scale: c.grain_scale,
+        block_width_m: c.block_width_m,
+        block_height_m: c.block_height_m,
+        seed: c.seed,
+        specimen_file: in_str(c.specimen_file, "scene.specimen_file")?.map(PathBuf::from),
+        specimen_cache: in_str(c.specimen_cache, "scene.specimen_cache")?.map(PathBuf::from),
+        lcm,
+    };
+    scene.validate()?;
+    Ok(scene)
+}

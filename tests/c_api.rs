@@ -1,0 +1,267 @@
+//! The C ABI as a C/C++ user meets it: the committed header matches the code and compiles as
+//! strict C99 and C++17; `cargo xtask install` lays out a tree that CMake's `find_package` and
+//! pkg-config find; the examples in `cpp-examples/` build against it, run, and print exactly
+//! the numbers the Rust API gives for the same scene and inputs; the misuse program passes;
+//! and both run clean under valgrind (no leaks, no invalid access).
+
+use rockcut::rig::CuttingRig;
+use rockcut::scene::description::Scene;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A target folder of its own: the outer `cargo test` holds the lock on `target/`.
+fn ffi_target() -> PathBuf {
+    root().join("target/ffi")
+}
+
+fn run(cmd: &mut Command) -> String {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{cmd:?} did not start: {e}"));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{cmd:?} failed:\n{text}");
+    text
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root()).env("CARGO_TARGET_DIR", ffi_target());
+    c
+}
+
+/// The install prefix and the built examples, made once per test binary.
+fn built() -> &'static (PathBuf, PathBuf) {
+    static BUILT: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
+    BUILT.get_or_init(|| {
+        let prefix = ffi_target().join("prefix");
+        run(cargo()
+            .args([
+                "run",
+                "--quiet",
+                "--package",
+                "xtask",
+                "--",
+                "install",
+                "--prefix",
+            ])
+            .arg(&prefix));
+        let build = ffi_target().join("cpp-examples");
+        run(Command::new("cmake")
+            .arg("-S")
+            .arg(root().join("cpp-examples"))
+            .arg("-B")
+            .arg(&build)
+            .arg(format!("-DCMAKE_PREFIX_PATH={}", prefix.display()))
+            .arg("-DCMAKE_BUILD_TYPE=Debug"));
+        run(Command::new("cmake").arg("--build").arg(&build));
+        (prefix, build)
+    })
+}
+
+fn small_scene() -> PathBuf {
+    root().join("cpp-examples/scenes/small.toml")
+}
+
+fn tiny_scene() -> PathBuf {
+    root().join("cpp-examples/scenes/tiny.toml")
+}
+
+/// The `key=value` pairs of the example's `result` line.
+fn result_line(output: &str) -> Vec<(String, String)> {
+    let line = output
+        .lines()
+        .find_map(|l| l.strip_prefix("result "))
+        .unwrap_or_else(|| panic!("no result line in:\n{output}"));
+    line.split_whitespace()
+        .map(|kv| {
+            let (k, v) = kv.split_once('=').expect("key=value");
+            (k.to_string(), v.to_string())
+        })
+        .collect()
+}
+
+/// The same run through the Rust API: both passes along the scene's profile, sampled at
+/// `advances` points per pass.
+fn rust_result(scene: &Path, advances: u32) -> Vec<(String, String)> {
+    let scene = Scene::load(scene).unwrap();
+    let material = scene.material().unwrap();
+    let block = scene.block(&material).unwrap();
+    let mut rig = CuttingRig::new(&material, &block, &scene.lcm).unwrap();
+    let pass = rig.pass_profile();
+    let h = pass.duration_s() / advances as f64;
+    for x in rig.planned_passes() {
+        rig.set_lateral_position(x).unwrap();
+        for k in 1..=advances {
+            rig.advance(h, pass.depth_at(k as f64 * h)).unwrap();
+        }
+    }
+    rig.end_pass();
+    let o = rig.outputs();
+    [
+        ("energy_j", format!("{:.17e}", o.work_j)),
+        ("normal_force_n", format!("{:.17e}", o.mean_normal_force_n)),
+        ("chip_area_m2", format!("{:.17e}", o.chip_area_m2)),
+        (
+            "specific_energy_j_per_m3",
+            format!("{:.17e}", o.specific_energy_j_per_m3),
+        ),
+        ("broken_bonds", o.broken_bonds.to_string()),
+        ("steps", o.steps.to_string()),
+        ("has_main_chip", u8::from(o.has_main_chip).to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
+/// C's `%.17g` values as the same `{:.17e}` text as the Rust side (both exact for an f64).
+fn normalised(pairs: Vec<(String, String)>) -> Vec<(String, String)> {
+    const COUNTS: [&str; 3] = ["broken_bonds", "steps", "has_main_chip"];
+    pairs
+        .into_iter()
+        .map(|(k, v)| {
+            if COUNTS.contains(&k.as_str()) {
+                (k, v)
+            } else {
+                let x: f64 = v.parse().unwrap();
+                (k, format!("{x:.17e}"))
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn the_committed_header_matches_the_code() {
+    run(cargo().args([
+        "run",
+        "--quiet",
+        "--package",
+        "xtask",
+        "--",
+        "header",
+        "--check",
+    ]));
+}
+
+#[test]
+fn the_header_compiles_as_strict_c99_and_cpp17() {
+    let dir = ffi_target().join("header-check");
+    std::fs::create_dir_all(&dir).unwrap();
+    let source = dir.join("include_only.c");
+    std::fs::write(
+        &source,
+        "#include \"rockcut.h\"\nint main(void) { return ROCKCUT_OK; }\n",
+    )
+    .unwrap();
+    let include = format!("-I{}", root().join("include").display());
+    for (compiler, standard) in [("cc", "-std=c99"), ("c++", "-std=c++17")] {
+        let mut cmd = Command::new(compiler);
+        if compiler == "c++" {
+            cmd.args(["-x", "c++"]);
+        }
+        run(cmd
+            .args([
+                standard,
+                "-pedantic",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-fsyntax-only",
+            ])
+            .arg(&include)
+            .arg(&source));
+    }
+}
+
+#[test]
+fn the_c_and_cpp_examples_print_the_rust_api_s_numbers() {
+    let (_, build) = built();
+    let expected = rust_result(&small_scene(), 50);
+    for example in ["lcm_rig", "lcm_rig_cpp"] {
+        let output = run(Command::new(build.join(example))
+            .arg(small_scene())
+            .arg("50"));
+        println!("{example}:\n{output}");
+        assert_eq!(normalised(result_line(&output)), expected, "{example}");
+    }
+}
+
+#[test]
+fn every_misuse_gets_its_status_and_message() {
+    let (_, build) = built();
+    let output = run(Command::new(build.join("api_misuse")).arg(tiny_scene()));
+    assert!(output.contains("passed: 0 failure(s)"), "{output}");
+}
+
+#[test]
+fn pkg_config_finds_the_library() {
+    let (prefix, _) = built();
+    let pc = std::fs::read_to_string(prefix.join("lib/pkgconfig/rockcut.pc")).unwrap();
+    assert!(
+        pc.contains("-lrockcut") && pc.contains(&format!("Version: {}", env!("CARGO_PKG_VERSION")))
+    );
+    // Build the C example by hand with the flags the .pc file gives.
+    let field = |name: &str| {
+        pc.lines()
+            .find_map(|l| l.strip_prefix(&format!("{name}: ")))
+            .unwrap()
+            .replace("${libdir}", &prefix.join("lib").display().to_string())
+            .replace(
+                "${includedir}",
+                &prefix.join("include").display().to_string(),
+            )
+    };
+    let exe = ffi_target().join("lcm_rig_pkgconfig");
+    let mut cc = Command::new("cc");
+    cc.arg("-std=c99")
+        .args(field("Cflags").split_whitespace())
+        .arg(root().join("cpp-examples/lcm_rig.c"))
+        .arg("-o")
+        .arg(&exe)
+        .args(field("Libs").split_whitespace());
+    run(&mut cc);
+    let output = run(Command::new(&exe).arg(tiny_scene()).arg("5"));
+    assert!(output.contains("result energy_j="), "{output}");
+}
+
+#[test]
+fn the_examples_run_clean_under_valgrind() {
+    let (_, build) = built();
+    let valgrind = |args: &[&str]| {
+        let mut cmd = Command::new("valgrind");
+        cmd.args([
+            "--error-exitcode=99",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--show-leak-kinds=definite,indirect",
+            "--quiet",
+        ]);
+        cmd.args(args);
+        let out = cmd
+            .output()
+            .expect("valgrind is needed for this test (.ci/run installs it)");
+        let text = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(
+            out.status.success(),
+            "{args:?} under valgrind: {:?}\n{text}",
+            out.status
+        );
+    };
+    let scene = tiny_scene().display().to_string();
+    valgrind(&[&build.join("api_misuse").display().to_string(), &scene]);
+    valgrind(&[&build.join("lcm_rig").display().to_string(), &scene, "10"]);
+    valgrind(&[
+        &build.join("lcm_rig_cpp").display().to_string(),
+        &scene,
+        "10",
+    ]);
+}

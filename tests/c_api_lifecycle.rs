@@ -1,0 +1,155 @@
+//! The C ABI's lifecycle, called from Rust exactly as a C host calls it: handles created and
+//! freed a thousand times leave neither threads nor memory behind, and two simulations driven
+//! from two threads at once give what they give one after the other.
+
+use rockcut::capi::*;
+use std::ffi::CString;
+use std::ptr;
+
+/// The tiny scene of `cpp-examples`, with a block cache so only the first create generates it.
+fn scene_text(threads: u32) -> CString {
+    let cache = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi-blocks");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cpp-examples/scenes/tiny.toml"),
+    )
+    .unwrap();
+    let text = text.replace(
+        "[lcm]",
+        &format!(
+            "specimen_cache = {:?}\n\n[lcm]\nsim = {{ threads = {threads} }}",
+            cache.display().to_string()
+        ),
+    );
+    CString::new(text).unwrap()
+}
+
+/// The tests run one at a time: another's threads would count as left behind.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn ok(status: rockcut_status) {
+    assert_eq!(status, rockcut_status::ROCKCUT_OK);
+}
+
+/// Threads of this process that rockcut started (its pools name them `rockcut-…`); other
+/// tests of this binary may run their own threads meanwhile.
+fn rockcut_threads() -> usize {
+    std::fs::read_dir("/proc/self/task")
+        .unwrap()
+        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("comm")).ok())
+        .filter(|name| name.starts_with("rockcut"))
+        .count()
+}
+
+/// Resident memory (bytes), from /proc.
+fn resident_bytes() -> usize {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
+    let pages: usize = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
+    pages * 4096
+}
+
+/// Both passes of the scene at 20 advances each; the final outputs.
+fn drive(text: &CString) -> rockcut_outputs {
+    let mut sim = ptr::null_mut();
+    ok(rockcut_sim_new_from_text(text.as_ptr(), &mut sim));
+    let mut plan = rockcut_plan::default();
+    ok(rockcut_sim_plan(sim, &mut plan));
+    let h = plan.pass_duration_s / 20.0;
+    for x in plan.pass_x_m {
+        ok(rockcut_sim_set_lateral_position(sim, x));
+        for k in 1..=20 {
+            let mut depth = 0.0;
+            ok(rockcut_sim_pass_depth(sim, k as f64 * h, &mut depth));
+            ok(rockcut_sim_advance(sim, h, depth));
+        }
+    }
+    let mut out = rockcut_outputs::default();
+    ok(rockcut_sim_outputs(sim, &mut out));
+    rockcut_sim_free(sim);
+    out
+}
+
+#[test]
+fn a_thousand_creates_and_frees_leave_no_threads_or_memory_behind() {
+    let text = scene_text(2);
+    let _alone = SERIAL.lock().unwrap();
+    let mut sim = ptr::null_mut();
+    // Warm up: generate the cached block, let the allocator reach its working size.
+    for _ in 0..20 {
+        ok(rockcut_sim_new_from_text(text.as_ptr(), &mut sim));
+        ok(rockcut_sim_set_lateral_position(sim, 0.014));
+        ok(rockcut_sim_advance(sim, 1e-6, 0.0));
+        rockcut_sim_free(sim);
+    }
+    let memory = resident_bytes();
+    for _ in 0..1000 {
+        ok(rockcut_sim_new_from_text(text.as_ptr(), &mut sim));
+        // One advance starts the simulation's two worker threads.
+        ok(rockcut_sim_set_lateral_position(sim, 0.014));
+        ok(rockcut_sim_advance(sim, 1e-6, 0.0));
+        rockcut_sim_free(sim);
+        assert_eq!(rockcut_threads(), 0, "threads left behind");
+    }
+    let grown = resident_bytes().saturating_sub(memory);
+    println!("resident memory grew by {grown} bytes over 1,000 cycles");
+    assert!(grown < 8 << 20, "resident memory grew by {grown} bytes");
+}
+
+#[test]
+fn two_simulations_in_two_threads_match_the_same_two_run_one_after_the_other() {
+    let _alone = SERIAL.lock().unwrap();
+    let (one, two) = (scene_text(1), scene_text(2));
+    let sequential = (drive(&one), drive(&two));
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(|| drive(&one));
+        let b = s.spawn(|| drive(&two));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(sequential.0.broken_bonds > 0);
+    assert_eq!((a, b), sequential);
+    assert_eq!(a, b, "1 and 2 worker threads give the same numbers");
+}
+
+#[test]
+fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
+    use rockcut::scene::description::Scene;
+    use rockcut::scene::lcm::run_lcm;
+    let _alone = SERIAL.lock().unwrap();
+    let mut c = rockcut_scene::default();
+    ok(rockcut_scene_default(&mut c));
+    c.grain_scale = 5.0;
+    c.block_width_m = 0.04;
+    c.block_height_m = 0.02;
+    c.seed = 5;
+    c.penetration_m = 0.002;
+    c.spacing_m = 0.012;
+    c.rate_scale = 100.0;
+    let rust = Scene::from_text(
+        "grain_scale = 5.0\nblock_width_m = 0.04\nblock_height_m = 0.02\nseed = 5\n[lcm]\n\
+         penetration_m = 0.002\nspacing_m = 0.012\nrate_scale = 100.0\n",
+    )
+    .unwrap();
+    let material = rust.material().unwrap();
+    let block = rust.block(&material).unwrap();
+    let expected = run_lcm(&material, &block, &rust.lcm, &mut |_| {})
+        .unwrap()
+        .0;
+
+    let mut result = rockcut_cut_result::default();
+    ok(rockcut_cut_run(&c, &mut result));
+    assert_eq!(result, rockcut_cut_result::from(&expected));
+    assert!(result.total_work_j > 0.0);
+
+    let spacings = [0.012, 0.016];
+    let mut results = [result; 2];
+    let mut optimum = rockcut_optimum::default();
+    ok(rockcut_sweep_run(
+        &c,
+        spacings.as_ptr(),
+        2,
+        2,
+        results.as_mut_ptr(),
+        &mut optimum,
+    ));
+    assert_eq!(results[0], result, "the sweep's first case is the same cut");
+    assert_eq!(results[1].spacing_m, 0.016);
+}

@@ -1,0 +1,182 @@
+//! Build chores: `cargo xtask header` regenerates `include/rockcut.h`; `cargo xtask install
+//! --prefix DIR` lays out the library, header, pkg-config file and CMake package for C/C++
+//! users; `cargo xtask fmu` packages `rockcut.fmu`.
+
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+#[derive(Parser)]
+#[command(about = "Build chores of rockcut")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Regenerate include/rockcut.h from src/capi with cbindgen (or check it with --check).
+    Header {
+        /// Fail if the committed header differs from the code instead of writing it.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Build the release cdylib and install lib/, include/, lib/pkgconfig/rockcut.pc and
+    /// lib/cmake/rockcut/ under a prefix.
+    Install {
+        /// Installation prefix (created if missing).
+        #[arg(long)]
+        prefix: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().task {
+        Task::Header { check } => header(check),
+        Task::Install { prefix } => install(&prefix),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+type Result<T> = std::result::Result<T, String>;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace root")
+        .to_path_buf()
+}
+
+/// The header cbindgen makes of the current code.
+fn generated_header() -> Result<String> {
+    let root = root();
+    let config = cbindgen::Config::from_file(root.join("cbindgen.toml"))
+        .map_err(|e| format!("cbindgen.toml: {e}"))?;
+    let bindings =
+        cbindgen::generate_with_config(&root, config).map_err(|e| format!("cbindgen: {e}"))?;
+    let mut out = Vec::new();
+    bindings.write(&mut out);
+    String::from_utf8(out).map_err(|e| e.to_string())
+}
+
+fn header(check: bool) -> Result<()> {
+    let path = root().join("include/rockcut.h");
+    let fresh = generated_header()?;
+    if check {
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        if committed != fresh {
+            return Err(format!(
+                "{} is stale: run `cargo xtask header` and commit it",
+                path.display()
+            ));
+        }
+        println!("{} is up to date", path.display());
+        return Ok(());
+    }
+    std::fs::create_dir_all(path.parent().expect("include/"))
+        .and_then(|_| std::fs::write(&path, fresh))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// The package version, from the root Cargo.toml.
+fn version() -> Result<String> {
+    let manifest = std::fs::read_to_string(root().join("Cargo.toml")).map_err(|e| e.to_string())?;
+    manifest
+        .lines()
+        .find_map(|l| l.strip_prefix("version = \""))
+        .and_then(|rest| rest.strip_suffix('"'))
+        .map(str::to_string)
+        .ok_or_else(|| "no version in Cargo.toml".into())
+}
+
+fn install(prefix: &Path) -> Result<()> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let target = std::env::var("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| root().join("target"));
+    let status = Command::new(cargo)
+        .current_dir(root())
+        .args(["build", "--release", "--lib", "--package", "rockcut"])
+        .status()
+        .map_err(|e| format!("cargo build: {e}"))?;
+    if !status.success() {
+        return Err("cargo build --release --lib failed".into());
+    }
+    let prefix = std::path::absolute(prefix).map_err(|e| e.to_string())?;
+    let (lib, include) = (prefix.join("lib"), prefix.join("include"));
+    let (pkgconfig, cmake) = (lib.join("pkgconfig"), lib.join("cmake/rockcut"));
+    for dir in [&lib, &include, &pkgconfig, &cmake] {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let copy = |from: &Path, to: &Path| {
+        std::fs::copy(from, to)
+            .map(|_| ())
+            .map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))
+    };
+    copy(
+        &target.join("release/librockcut.so"),
+        &lib.join("librockcut.so"),
+    )?;
+    copy(
+        &root().join("include/rockcut.h"),
+        &include.join("rockcut.h"),
+    )?;
+    let version = version()?;
+    let write = |path: PathBuf, text: String| {
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    write(
+        pkgconfig.join("rockcut.pc"),
+        format!(
+            "prefix={}\nlibdir=${{prefix}}/lib\nincludedir=${{prefix}}/include\n\n\
+             Name: rockcut\nDescription: 2D bonded-particle DEM of rock cutting by disc cutters\n\
+             Version: {version}\nLibs: -L${{libdir}} -Wl,-rpath,${{libdir}} -lrockcut\n\
+             Cflags: -I${{includedir}}\n",
+            prefix.display()
+        ),
+    )?;
+    write(cmake.join("rockcutConfig.cmake"), CMAKE_CONFIG.to_string())?;
+    write(
+        cmake.join("rockcutConfigVersion.cmake"),
+        CMAKE_VERSION.replace("@VERSION@", &version),
+    )?;
+    println!("installed rockcut {version} under {}", prefix.display());
+    Ok(())
+}
+
+/// The CMake package: `find_package(rockcut CONFIG REQUIRED)` gives the target
+/// `rockcut::rockcut`; paths are relative to this file, so the tree can be moved.
+const CMAKE_CONFIG: &str = r#"# rockcut CMake package (written by `cargo xtask install`).
+get_filename_component(_rockcut_prefix "${CMAKE_CURRENT_LIST_DIR}/../../.." ABSOLUTE)
+if(NOT TARGET rockcut::rockcut)
+  add_library(rockcut::rockcut SHARED IMPORTED)
+  set_target_properties(rockcut::rockcut PROPERTIES
+    IMPORTED_LOCATION "${_rockcut_prefix}/lib/librockcut.so"
+    IMPORTED_SONAME "librockcut.so"
+    INTERFACE_INCLUDE_DIRECTORIES "${_rockcut_prefix}/include")
+endif()
+set(rockcut_FOUND TRUE)
+"#;
+
+/// Compatible within a major version (the C ABI changes only with it).
+const CMAKE_VERSION: &str = r#"set(PACKAGE_VERSION "@VERSION@")
+string(REGEX MATCH "^[0-9]+" _rockcut_major "${PACKAGE_VERSION}")
+string(REGEX MATCH "^[0-9]+" _wanted_major "${PACKAGE_FIND_VERSION}")
+if(PACKAGE_FIND_VERSION VERSION_GREATER PACKAGE_VERSION OR
+   (PACKAGE_FIND_VERSION AND NOT _rockcut_major STREQUAL _wanted_major))
+  set(PACKAGE_VERSION_COMPATIBLE FALSE)
+else()
+  set(PACKAGE_VERSION_COMPATIBLE TRUE)
+  if(PACKAGE_FIND_VERSION STREQUAL PACKAGE_VERSION)
+    set(PACKAGE_VERSION_EXACT TRUE)
+  endif()
+endif()
+"#;
