@@ -22,6 +22,9 @@ pub mod chips;
 pub mod contact;
 pub mod energy;
 pub mod error;
+mod ffi_ptr;
+/// cbindgen:ignore
+pub mod fmi2;
 pub mod material;
 pub mod math;
 pub mod neighbor;

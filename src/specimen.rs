@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Format version written into specimen files.
 const SPECIMEN_VERSION: u32 = 1;
@@ -191,6 +191,18 @@ impl Specimen {
         let Some(dir) = cache_dir else {
             return Specimen::generate(material, params);
         };
+        let path = Specimen::cache_path(material, params, dir);
+        if path.is_file() {
+            return Specimen::load(&path);
+        }
+        let specimen = Specimen::generate(material, params)?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        specimen.save(&path)?;
+        Ok(specimen)
+    }
+
+    /// Where `load_or_generate` keeps the specimen for these inputs in `dir`.
+    pub fn cache_path(material: &Material, params: &GenerationParams, dir: &Path) -> PathBuf {
         let key = format!(
             "v{SPECIMEN_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             material.radius_min_m,
@@ -200,14 +212,7 @@ impl Specimen {
             params.shape,
             params.seed
         );
-        let path = dir.join(format!("specimen-{:016x}.json", fnv1a(key.as_bytes())));
-        if path.is_file() {
-            return Specimen::load(&path);
-        }
-        let specimen = Specimen::generate(material, params)?;
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        specimen.save(&path)?;
-        Ok(specimen)
+        dir.join(format!("specimen-{:016x}.json", fnv1a(key.as_bytes())))
     }
 
     pub fn len(&self) -> usize {

@@ -1,12 +1,13 @@
 //! The C ABI (`include/rockcut.h`, generated from this module by cbindgen). Opaque handles with
 //! `_new`/`_free`, a `rockcut_status` from every call, a thread-local message for the last
-//! failure, outputs written only on success, and no panic across the boundary. The only place
-//! besides the FMI layer where `unsafe` is allowed: each block says why it is sound.
+//! failure, outputs written only on success, and no panic across the boundary. Raw pointers
+//! become references only through `ffi_ptr`, the one module with `unsafe`.
 //!
 //! Conventions: SI units; the model is 2D with unit depth, so forces are N and energies J for
 //! a 1 m deep slice (see `math::DEPTH_M`). Handles are not thread-safe: use one handle from one
 //! thread at a time; different handles may run in different threads at once.
 #![allow(non_camel_case_types)]
+// For `#[unsafe(no_mangle)]` only: no `unsafe` block lives here (see `ffi_ptr`).
 #![allow(unsafe_code)]
 
 mod rig;
@@ -14,6 +15,7 @@ mod scene;
 mod sweep;
 
 use crate::error::Error;
+use crate::ffi_ptr;
 use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -135,57 +137,37 @@ pub(crate) fn check_out<T>(ptr: *mut T, name: &str) -> Result<(), Failure> {
 
 /// Writes `value` through an output pointer (which may point to uninitialised memory).
 pub(crate) fn write_out<T>(ptr: *mut T, value: T, name: &str) -> CallResult {
-    check_out(ptr, name)?;
-    // SAFETY: non-NULL and aligned; the caller promises room for a T there that nothing else
-    // accesses during the call. `write` neither reads nor drops the old contents.
-    unsafe { ptr.write(value) };
-    Ok(())
+    ffi_ptr::write(ptr, value).ok_or_else(|| Failure::null(name))
 }
 
 /// Copies `items` to the caller's array at `ptr` (which may be uninitialised).
 pub(crate) fn write_slice<T: Copy>(ptr: *mut T, items: &[T], name: &str) -> CallResult {
-    check_out(ptr, name)?;
-    // SAFETY: non-NULL and aligned; the caller promises room for `items.len()` items at `ptr`
-    // (the callers check the capacity first), not overlapping our own memory.
-    unsafe { std::ptr::copy_nonoverlapping(items.as_ptr(), ptr, items.len()) };
-    Ok(())
+    ffi_ptr::write_slice(ptr, items).ok_or_else(|| Failure::null(name))
 }
 
 /// The `&mut T` behind a pointer to a live object the library made (a handle).
 pub(crate) fn in_mut<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Failure> {
-    check_out(ptr, name)?;
-    // SAFETY: non-NULL and aligned; the caller promises it is an object this library made
-    // and still owns, used by no other thread during the call.
-    Ok(unsafe { &mut *ptr })
+    ffi_ptr::read_mut(ptr).ok_or_else(|| Failure::null(name))
 }
 
 /// The `&T` behind an input pointer, or a NULL-pointer failure.
 pub(crate) fn in_ref<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, Failure> {
-    if ptr.is_null() || !ptr.is_aligned() {
-        return Err(Failure::null(name));
-    }
-    // SAFETY: non-NULL and aligned; the caller promises it points to a valid, initialised T
-    // for the duration of the call.
-    Ok(unsafe { &*ptr })
+    ffi_ptr::read(ptr).ok_or_else(|| Failure::null(name))
 }
 
 /// The `len` items at `ptr` (a NULL or misaligned `ptr` is a failure).
 pub(crate) fn in_slice<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], Failure> {
-    if ptr.is_null() || !ptr.is_aligned() {
+    if ptr.is_null() {
         return Err(Failure::null(name));
     }
-    // SAFETY: non-NULL and aligned; the caller promises `len` initialised items at `ptr`,
-    // valid and not written to during the call.
-    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+    ffi_ptr::read_slice(ptr, len).ok_or_else(|| Failure::null(name))
 }
 
 /// A UTF-8 string from a C string; `None` for NULL.
 pub(crate) fn in_str(ptr: *const c_char, name: &str) -> Result<Option<String>, Failure> {
-    if ptr.is_null() {
+    let Some(text) = ffi_ptr::read_c_str(ptr) else {
         return Ok(None);
-    }
-    // SAFETY: non-NULL; the caller promises a NUL-terminated string valid during the call.
-    let text = unsafe { CStr::from_ptr(ptr) };
+    };
     text.to_str().map(|s| Some(s.to_string())).map_err(|_| {
         Failure::new(
             ROCKCUT_ERR_INVALID_ARGUMENT,
@@ -248,8 +230,7 @@ mod tests {
                 ROCKCUT_VERSION_PATCH
             ]
         );
-        // SAFETY: the function returns a static NUL-terminated string.
-        let text = unsafe { CStr::from_ptr(rockcut_version_string()) };
+        let text = ffi_ptr::read_c_str(rockcut_version_string()).unwrap();
         assert_eq!(text.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
     }
 
@@ -257,8 +238,7 @@ mod tests {
     fn a_panic_becomes_a_status_and_a_message() {
         let status = call("test_fn", || panic!("boom"));
         assert_eq!(status, ROCKCUT_ERR_INTERNAL);
-        // SAFETY: rockcut_last_error returns a valid NUL-terminated string.
-        let message = unsafe { CStr::from_ptr(rockcut_last_error()) };
+        let message = ffi_ptr::read_c_str(rockcut_last_error()).unwrap();
         assert!(message.to_str().unwrap().contains("boom"));
     }
 }

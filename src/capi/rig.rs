@@ -191,8 +191,9 @@ pub extern "C" fn rockcut_sim_free(sim: *mut rockcut_sim) {
                 "`sim` is not a live rockcut_sim (freed twice?)",
             ));
         }
+        // Its live tag said it came from hand_out; cleared, a second free is refused above.
         h.tag = 0;
-        release(sim);
+        crate::ffi_ptr::release(sim);
         Ok(())
     });
 }
@@ -347,13 +348,6 @@ pub extern "C" fn rockcut_sim_restore(
         let data = in_slice(bytes, len, "bytes")?;
         hand_out(CuttingRig::from_bytes(data, threads as usize)?, out)
     })
-}
-
-/// Drops the handle `sim` made by `hand_out`.
-fn release(sim: *mut rockcut_sim) {
-    // SAFETY: `sim` came from Box::into_raw in hand_out (its live tag said so) and is released
-    // once: the caller cleared the tag, so a second free is refused before reaching here.
-    drop(unsafe { Box::from_raw(sim) });
 }
 
 /// Copies `items` to `buffer` (or only reports their number when `buffer` is NULL).

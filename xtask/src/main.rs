@@ -1,6 +1,7 @@
-//! Build chores: `cargo xtask header` regenerates `include/rockcut.h`; `cargo xtask install
-//! --prefix DIR` lays out the library, header, pkg-config file and CMake package for C/C++
-//! users; `cargo xtask fmu` packages `rockcut.fmu`.
+//! Build chores: `cargo xtask generate` regenerates the committed interface files
+//! (`include/rockcut.h` by cbindgen, `fmu/modelDescription.xml` from the FMU's variable table);
+//! `cargo xtask install --prefix DIR` lays out the library, header, pkg-config file and CMake
+//! package for C/C++ users; `cargo xtask fmu` packages `rockcut.fmu`.
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -15,9 +16,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Regenerate include/rockcut.h from src/capi with cbindgen (or check it with --check).
-    Header {
-        /// Fail if the committed header differs from the code instead of writing it.
+    /// Regenerate include/rockcut.h (cbindgen, from src/capi) and fmu/modelDescription.xml
+    /// (from src/fmi2/variables.rs), or check them with --check.
+    Generate {
+        /// Fail if a committed file differs from what the code gives instead of writing it.
         #[arg(long)]
         check: bool,
     },
@@ -28,12 +30,21 @@ enum Task {
         #[arg(long)]
         prefix: PathBuf,
     },
+    /// Build the release cdylib and package the FMI 2.0 Co-Simulation FMU: modelDescription.xml,
+    /// binaries/linux64/rockcut.so, resources (the default material and the default block,
+    /// pre-generated), documentation.
+    Fmu {
+        /// Where to write the FMU.
+        #[arg(long, default_value = "target/fmu/rockcut.fmu")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
     let result = match Cli::parse().task {
-        Task::Header { check } => header(check),
+        Task::Generate { check } => generate(check),
         Task::Install { prefix } => install(&prefix),
+        Task::Fmu { out } => fmu(&out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -65,25 +76,31 @@ fn generated_header() -> Result<String> {
     String::from_utf8(out).map_err(|e| e.to_string())
 }
 
-fn header(check: bool) -> Result<()> {
-    let path = root().join("include/rockcut.h");
-    let fresh = generated_header()?;
+/// Writes `text` to the committed file `relative`, or with `check` fails if it differs.
+fn write_or_check(relative: &str, text: &str, check: bool) -> Result<()> {
+    let path = root().join(relative);
     if check {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        if committed != fresh {
+        if committed != text {
             return Err(format!(
-                "{} is stale: run `cargo xtask header` and commit it",
-                path.display()
+                "{relative} is stale: run `cargo xtask generate` and commit it"
             ));
         }
-        println!("{} is up to date", path.display());
+        println!("{relative} is up to date");
         return Ok(());
     }
-    std::fs::create_dir_all(path.parent().expect("include/"))
-        .and_then(|_| std::fs::write(&path, fresh))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    println!("wrote {}", path.display());
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {relative}");
     Ok(())
+}
+
+fn generate(check: bool) -> Result<()> {
+    write_or_check("include/rockcut.h", &generated_header()?, check)?;
+    write_or_check(
+        "fmu/modelDescription.xml",
+        &rockcut::fmi2::variables::model_description(),
+        check,
+    )
 }
 
 /// The package version, from the root Cargo.toml.
@@ -97,7 +114,8 @@ fn version() -> Result<String> {
         .ok_or_else(|| "no version in Cargo.toml".into())
 }
 
-fn install(prefix: &Path) -> Result<()> {
+/// Builds the release cdylib; its path.
+fn build_cdylib() -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let target = std::env::var("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -110,6 +128,11 @@ fn install(prefix: &Path) -> Result<()> {
     if !status.success() {
         return Err("cargo build --release --lib failed".into());
     }
+    Ok(target.join("release/librockcut.so"))
+}
+
+fn install(prefix: &Path) -> Result<()> {
+    let library = build_cdylib()?;
     let prefix = std::path::absolute(prefix).map_err(|e| e.to_string())?;
     let (lib, include) = (prefix.join("lib"), prefix.join("include"));
     let (pkgconfig, cmake) = (lib.join("pkgconfig"), lib.join("cmake/rockcut"));
@@ -121,10 +144,7 @@ fn install(prefix: &Path) -> Result<()> {
             .map(|_| ())
             .map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))
     };
-    copy(
-        &target.join("release/librockcut.so"),
-        &lib.join("librockcut.so"),
-    )?;
+    copy(&library, &lib.join("librockcut.so"))?;
     copy(
         &root().join("include/rockcut.h"),
         &include.join("rockcut.h"),
@@ -180,3 +200,70 @@ else()
   endif()
 endif()
 "#;
+
+fn fmu(out: &Path) -> Result<()> {
+    use rockcut::fmi2::variables::model_description;
+    use rockcut::scene::description::Scene;
+    use rockcut::specimen::{GenerationParams, Shape, Specimen};
+    use std::io::Write;
+
+    let library = build_cdylib()?;
+    let description = model_description();
+
+    // The default block, so that instantiating with default parameters loads it.
+    let scene = Scene::default();
+    let material = scene.material().map_err(|e| e.to_string())?;
+    let params = GenerationParams {
+        threads: 2,
+        ..GenerationParams::new(
+            Shape::Rectangle {
+                width_m: scene.block_width_m,
+                height_m: scene.block_height_m,
+            },
+            scene.seed,
+        )
+    };
+    let cache = root().join("target/fmu/resources");
+    let block =
+        Specimen::load_or_generate(&material, &params, Some(&cache)).map_err(|e| e.to_string())?;
+    let block_path = Specimen::cache_path(&material, &params, &cache);
+    let block_name = block_path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or("bad specimen file name")?
+        .to_string();
+
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()));
+    let entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), description.into_bytes()),
+        ("binaries/linux64/rockcut.so".into(), read(&library)?),
+        (
+            "resources/idaho-basalt.toml".into(),
+            read(&root().join("materials/idaho-basalt.toml"))?,
+        ),
+        (format!("resources/{block_name}"), read(&block_path)?),
+        (
+            "documentation/index.html".into(),
+            read(&root().join("fmu/documentation/index.html"))?,
+        ),
+    ];
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let file = std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    for (name, bytes) in &entries {
+        zip.start_file(name.as_str(), options)
+            .and_then(|()| zip.write_all(bytes).map_err(Into::into))
+            .map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    println!(
+        "wrote {} (default block: {} disks, {block_name})",
+        out.display(),
+        block.len()
+    );
+    Ok(())
+}

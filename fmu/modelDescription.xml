@@ -1,0 +1,143 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{a2365b7b-bf6c-3a74-f6d2-a142c23d11b3}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m2"><BaseUnit m="2"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="J/m3"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="deg"><BaseUnit rad="1" factor="0.017453292519943295"/></Unit>
+    <Unit name="1"><BaseUnit/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: bad values, wrong call sequence, divergence"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logEvents" description="Instantiation, initialisation, passes"/>
+    <Category name="logCalls" description="Every FMI call"/>
+  </LogCategories>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="material" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Built-in material name (idaho-basalt) or a material file (.toml/.json)">
+      <String start="idaho-basalt"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="grain_scale" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Grain-size factor: radii and bond strengths x F; 1 is the paper's resolution (~23,500 disks)">
+      <Real unit="1" min="0.2" max="10.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="block_width" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Width of the rock block">
+      <Real unit="m" min="0.001" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="block_height" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Height of the rock block">
+      <Real unit="m" min="0.001" max="10.0" start="0.07"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="seed" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Seed of the block generator">
+      <Integer min="0" start="1"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="design_penetration" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Penetration the cutter's flanks are sized for; inputs may reach twice it">
+      <Real unit="m" min="1e-5" start="0.004"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="tip_width" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Width of the cutter's flat tip">
+      <Real unit="m" min="0.0001" max="1.0" start="0.0084"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="flank_angle" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Flank inclination from the vertical">
+      <Real unit="deg" min="0.0" max="80.0" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="rate_scale" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="Loading-rate scaling: a communication step h advances the DEM by h / rate_scale">
+      <Real unit="1" min="1.0" max="1000000.0" start="25.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="damping" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="PFC local damping coefficient">
+      <Real unit="1" min="0.0" max="0.999" start="0.7"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="tool_friction" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Friction coefficient between cutter and rock">
+      <Real unit="1" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="threads" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Worker threads of this instance (results do not depend on it)">
+      <Integer min="1" max="256" start="1"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="penetration" valueReference="12" causality="input" variability="continuous" description="Depth of the active cutter's tip below the surface it started from (negative: above)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="lateral_position" valueReference="13" causality="input" variability="continuous" description="Lateral position of the active cutter from the block's left side; change it only with the cutter out of the rock">
+      <Real unit="m" min="0.0" start="0.08"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="normal_force" valueReference="14" causality="output" variability="continuous" initial="exact" description="Vertical force of the rock on the cutter at the end of the step (1 m deep slice)">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="mean_normal_force" valueReference="15" causality="output" variability="continuous" initial="exact" description="The normal force averaged over the last step">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="energy" valueReference="16" causality="output" variability="continuous" initial="exact" description="Work done by all cutters so far (1 m deep slice)">
+      <Real unit="J" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="chip_area" valueReference="17" causality="output" variability="continuous" initial="exact" description="Area of all detached bonded clusters">
+      <Real unit="m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="main_chip_area" valueReference="18" causality="output" variability="continuous" initial="exact" description="Area of the main chip between the outermost passes; 0 without one">
+      <Real unit="m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="specific_energy" valueReference="19" causality="output" variability="continuous" initial="exact" description="energy / chip_area when a main chip formed, else 0">
+      <Real unit="J/m3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="broken_bonds" valueReference="20" causality="output" variability="discrete" initial="exact" description="Bonds broken so far (tension and shear)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="kinetic_energy" valueReference="21" causality="output" variability="continuous" initial="exact" description="Kinetic energy of the particles">
+      <Real unit="J" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="stable" valueReference="22" causality="output" variability="discrete" initial="exact" description="False once the integration diverged (the instance then fails its steps)">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="passes" valueReference="23" causality="output" variability="discrete" initial="exact" description="Passes so far (each lateral position is one pass)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="dem_time" valueReference="24" causality="output" variability="continuous" initial="exact" description="Simulated DEM time (master time / rate_scale)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="particles" valueReference="25" causality="output" variability="discrete" initial="exact" description="Disks in the block">
+      <Integer start="0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+    </Outputs>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,516 @@
+//! One FMU instance without any pointers: the FMI 2.0 calling-sequence rules as data (a state
+//! per instance, a mask of allowed states per function, as in the Modelica Reference-FMUs),
+//! the variable values, and the cutting rig they drive. `super` turns C calls into calls here.
+
+use super::variables::{Causality, Kind, VARIABLES, Variable, variable, vr};
+use crate::error::Error;
+use crate::rig::{CuttingRig, RigOutputs};
+use crate::scene::description::{MaterialChoice, Scene};
+use crate::specimen::{GenerationParams, Shape, Specimen};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// fmi2Status values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// Where an instance is in the FMI 2.0 Co-Simulation state machine (bit flags, so a function's
+/// allowed states are one mask).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated = 1 << 0,
+    InitializationMode = 1 << 1,
+    StepComplete = 1 << 2,
+    StepFailed = 1 << 3,
+    Terminated = 1 << 4,
+    Error = 1 << 5,
+}
+
+use State::{
+    Error as ErrorState, InitializationMode, Instantiated, StepComplete, StepFailed, Terminated,
+};
+
+const fn mask(states: &[State]) -> u32 {
+    let mut m = 0;
+    let mut k = 0;
+    while k < states.len() {
+        m |= states[k] as u32;
+        k += 1;
+    }
+    m
+}
+
+/// The states in which each function may be called.
+pub mod allowed {
+    use super::*;
+    pub const SETUP_EXPERIMENT: u32 = mask(&[Instantiated]);
+    pub const ENTER_INITIALIZATION_MODE: u32 = mask(&[Instantiated]);
+    pub const EXIT_INITIALIZATION_MODE: u32 = mask(&[InitializationMode]);
+    pub const TERMINATE: u32 = mask(&[StepComplete, StepFailed]);
+    pub const RESET: u32 = mask(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        ErrorState,
+    ]);
+    pub const FREE_INSTANCE: u32 = RESET;
+    pub const GET: u32 = mask(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        ErrorState,
+    ]);
+    pub const SET_PARAMETER: u32 = mask(&[Instantiated, InitializationMode]);
+    pub const SET_INPUT: u32 = mask(&[Instantiated, InitializationMode, StepComplete]);
+    pub const DO_STEP: u32 = mask(&[StepComplete]);
+    pub const GET_FMU_STATE: u32 = mask(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        ErrorState,
+    ]);
+    pub const SET_FMU_STATE: u32 = RESET;
+    pub const STATUS: u32 = mask(&[StepComplete, StepFailed, Terminated]);
+    pub const DEBUG_LOGGING: u32 = RESET;
+}
+
+/// A variable's current value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+fn start_value(v: &Variable) -> Value {
+    match v.kind {
+        Kind::Real { start, .. } => Value::Real(start),
+        Kind::Integer { start, .. } => Value::Integer(start),
+        Kind::Boolean { start } => Value::Boolean(start),
+        Kind::String { start } => Value::String(start.to_string()),
+    }
+}
+
+/// What a failed call reports: its status and the message for the logger.
+#[derive(Debug)]
+pub struct Failure {
+    pub status: Status,
+    pub message: String,
+}
+
+pub type CallResult<T = ()> = Result<T, Failure>;
+
+pub fn error(message: impl Into<String>) -> Failure {
+    Failure {
+        status: Status::Error,
+        message: message.into(),
+    }
+}
+
+/// Everything that restores an instance: its values, times, state and the rig's bytes.
+#[derive(Serialize, Deserialize)]
+pub struct Snapshot {
+    state: State,
+    values: Vec<Value>,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    rig: Option<Vec<u8>>,
+}
+
+const SNAPSHOT_MAGIC: &[u8; 8] = b"RCUTFMU\0";
+const SNAPSHOT_VERSION: u32 = 1;
+
+impl Snapshot {
+    /// A versioned, pointer-free byte blob.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = SNAPSHOT_MAGIC.to_vec();
+        out.extend_from_slice(&SNAPSHOT_VERSION.to_le_bytes());
+        out.extend(bincode::serialize(self).expect("a snapshot always serializes"));
+        out
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> CallResult<Snapshot> {
+        if bytes.len() < 12 || &bytes[..8] != SNAPSHOT_MAGIC {
+            return Err(error("not a rockcut FMU state (bad magic bytes)"));
+        }
+        let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+        if version != SNAPSHOT_VERSION {
+            return Err(error(format!(
+                "FMU state format version {version}; this build reads {SNAPSHOT_VERSION}"
+            )));
+        }
+        let snapshot: Snapshot = bincode::deserialize(&bytes[12..])
+            .map_err(|e| error(format!("malformed FMU state: {e}")))?;
+        if snapshot.values.len() != VARIABLES.len() {
+            return Err(error("FMU state of another variable table"));
+        }
+        Ok(snapshot)
+    }
+}
+
+/// One FMU instance.
+pub struct Instance {
+    pub name: String,
+    pub state: State,
+    values: Vec<Value>,
+    resources: Option<PathBuf>,
+    /// Master time reached (s).
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    rig: Option<CuttingRig>,
+}
+
+/// Relative tolerance on the communication point a master passes to `fmi2DoStep`.
+const TIME_TOLERANCE: f64 = 1e-9;
+
+impl Instance {
+    pub fn new(name: String, resources: Option<PathBuf>) -> Instance {
+        Instance {
+            name,
+            state: Instantiated,
+            values: VARIABLES.iter().map(start_value).collect(),
+            resources,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            rig: None,
+        }
+    }
+
+    /// Refuses a call in a state its mask does not allow (and, as the standard says the
+    /// instance cannot go on after an error, moves to the error state).
+    pub fn check_state(&mut self, function: &str, allowed: u32) -> CallResult {
+        if self.state as u32 & allowed == 0 {
+            let was = self.state;
+            self.state = ErrorState;
+            return Err(error(format!(
+                "{function}: illegal call sequence (called in state {was:?})"
+            )));
+        }
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        *self = Instance::new(std::mem::take(&mut self.name), self.resources.take());
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> CallResult {
+        if !start.is_finite() {
+            return Err(error(format!(
+                "fmi2SetupExperiment: startTime {start} is not finite"
+            )));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(error(format!(
+                "fmi2SetupExperiment: stopTime {stop} is not ≥ startTime {start}"
+            )));
+        }
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) {
+        self.state = InitializationMode;
+    }
+
+    /// Builds the rig from the parameters and places the cutter at the lateral-position input.
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        let built = self.build_rig();
+        match built {
+            Ok(rig) => {
+                self.rig = Some(rig);
+                self.publish();
+                self.state = StepComplete;
+                Ok(())
+            }
+            Err(e) => {
+                self.state = ErrorState;
+                Err(error(format!("fmi2ExitInitializationMode: {e}")))
+            }
+        }
+    }
+
+    fn real(&self, vr: u32) -> f64 {
+        match self.values[vr as usize] {
+            Value::Real(x) => x,
+            _ => unreachable!("the table says {vr} is Real"),
+        }
+    }
+
+    fn integer(&self, vr: u32) -> i32 {
+        match self.values[vr as usize] {
+            Value::Integer(x) => x,
+            _ => unreachable!("the table says {vr} is Integer"),
+        }
+    }
+
+    /// The scene the parameters describe.
+    pub fn scene(&self) -> Scene {
+        let mut scene = Scene::default();
+        if let Value::String(m) = &self.values[vr::MATERIAL as usize] {
+            scene.material = MaterialChoice::Named(m.clone());
+        }
+        scene.grain_scale = self.real(vr::GRAIN_SCALE);
+        scene.block_width_m = self.real(vr::BLOCK_WIDTH);
+        scene.block_height_m = self.real(vr::BLOCK_HEIGHT);
+        scene.seed = self.integer(vr::SEED) as u64;
+        scene.lcm.penetration_m = self.real(vr::DESIGN_PENETRATION);
+        scene.lcm.tip_width_m = self.real(vr::TIP_WIDTH);
+        scene.lcm.flank_angle_deg = self.real(vr::FLANK_ANGLE);
+        scene.lcm.rate_scale = self.real(vr::RATE_SCALE);
+        scene.lcm.sim.damping = self.real(vr::DAMPING);
+        scene.lcm.tool_friction = self.real(vr::TOOL_FRICTION);
+        scene.lcm.sim.threads = self.integer(vr::THREADS) as usize;
+        // The planned spacing is the FMU master's business; keep the default plan valid for
+        // whatever block and tip the parameters give.
+        scene.lcm.spacing_m = scene.lcm.tip_width_m;
+        scene
+    }
+
+    fn build_rig(&self) -> Result<CuttingRig, Error> {
+        let mut scene = self.scene();
+        scene.validate()?;
+        let material = scene.material()?;
+        // A block packaged in the resources (the default one is) is loaded, not regenerated.
+        if let Some(dir) = &self.resources {
+            let params = GenerationParams::new(
+                Shape::Rectangle {
+                    width_m: scene.block_width_m,
+                    height_m: scene.block_height_m,
+                },
+                scene.seed,
+            );
+            let packaged = Specimen::cache_path(&material, &params, dir);
+            if packaged.is_file() {
+                scene.specimen_file = Some(packaged);
+            }
+        }
+        let block = scene.block(&material)?;
+        let mut rig = CuttingRig::new(&material, &block, &scene.lcm)?;
+        // The cutter starts with its tip on the surface; the first step moves it to the
+        // penetration input.
+        rig.set_lateral_position(self.real(vr::LATERAL_POSITION))?;
+        Ok(rig)
+    }
+
+    /// Copies the rig's readings into the output variables.
+    fn publish(&mut self) {
+        let Some(rig) = &self.rig else { return };
+        let o: RigOutputs = rig.outputs();
+        let particles = rig.simulation().particles.len();
+        let reals = [
+            (vr::NORMAL_FORCE, o.normal_force_n),
+            (vr::MEAN_NORMAL_FORCE, o.mean_normal_force_n),
+            (vr::ENERGY, o.work_j),
+            (vr::CHIP_AREA, o.chip_area_m2),
+            (vr::MAIN_CHIP_AREA, o.main_chip_area_m2),
+            (vr::SPECIFIC_ENERGY, o.specific_energy_j_per_m3),
+            (vr::KINETIC_ENERGY, o.kinetic_energy_j),
+            (vr::DEM_TIME, rig.simulation().time_s()),
+        ];
+        for (vr, x) in reals {
+            self.values[vr as usize] = Value::Real(x);
+        }
+        let clamp = |n: u64| Value::Integer(n.min(i32::MAX as u64) as i32);
+        self.values[vr::BROKEN_BONDS as usize] = clamp(o.broken_bonds);
+        self.values[vr::PASSES as usize] = clamp(o.passes);
+        self.values[vr::PARTICLES as usize] = clamp(particles as u64);
+        self.values[vr::STABLE as usize] = Value::Boolean(o.stable);
+    }
+
+    /// One communication step: moves the cutter if the lateral position changed, then
+    /// advances the DEM by h / rate_scale with the penetration interpolated over the step.
+    pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
+        let tolerance = TIME_TOLERANCE * self.time.abs().max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            return Err(error(format!(
+                "fmi2DoStep: currentCommunicationPoint {t} is not the FMU's time {}",
+                self.time
+            )));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(error(format!(
+                "fmi2DoStep: communicationStepSize {h} is not > 0"
+            )));
+        }
+        if let Some(stop) = self.stop_time
+            && t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return Err(error(format!(
+                "fmi2DoStep: the step to {} passes the stop time {stop}",
+                t + h
+            )));
+        }
+        let (x, p, rate) = (
+            self.real(vr::LATERAL_POSITION),
+            self.real(vr::PENETRATION),
+            self.real(vr::RATE_SCALE),
+        );
+        let rig = self
+            .rig
+            .as_mut()
+            .expect("a rig exists after initialisation");
+        let stepped = rig
+            .set_lateral_position(x)
+            .and_then(|()| rig.advance(h / rate, p));
+        match stepped {
+            Ok(_) => {
+                self.time = t + h;
+                self.publish();
+                Ok(())
+            }
+            Err(e) => {
+                self.publish();
+                self.state = ErrorState;
+                Err(error(format!("fmi2DoStep at t = {t}: {e}")))
+            }
+        }
+    }
+
+    pub fn terminate(&mut self) {
+        self.state = Terminated;
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The value of `vr`, checked against the kind asked for.
+    pub fn get(&self, vr: u32, kind: &str) -> CallResult<&Value> {
+        let v =
+            variable(vr).ok_or_else(|| error(format!("no variable with value reference {vr}")))?;
+        let value = &self.values[vr as usize];
+        if kind_name(value) != kind {
+            return Err(error(format!(
+                "`{}` (value reference {vr}) is a {}, not a {kind}",
+                v.name,
+                kind_name(value)
+            )));
+        }
+        Ok(value)
+    }
+
+    /// Sets `vr` to `value`, if its causality, the state and its range allow it.
+    pub fn set(&mut self, vr: u32, value: Value) -> CallResult {
+        let v =
+            variable(vr).ok_or_else(|| error(format!("no variable with value reference {vr}")))?;
+        if kind_name(&self.values[vr as usize]) != kind_name(&value) {
+            return Err(error(format!(
+                "`{}` is a {}, not a {}",
+                v.name,
+                kind_name(&self.values[vr as usize]),
+                kind_name(&value)
+            )));
+        }
+        let state_ok = match v.causality {
+            Causality::Output => {
+                return Err(error(format!(
+                    "`{}` is an output: it cannot be set",
+                    v.name
+                )));
+            }
+            Causality::Parameter => self.state as u32 & allowed::SET_PARAMETER != 0,
+            Causality::Input => self.state as u32 & allowed::SET_INPUT != 0,
+        };
+        if !state_ok {
+            return Err(error(format!(
+                "`{}` cannot be set in state {:?} (parameters only before initialisation ends)",
+                v.name, self.state
+            )));
+        }
+        check_range(v, &value)?;
+        self.values[vr as usize] = value;
+        Ok(())
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state,
+            values: self.values.clone(),
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            rig: self.rig.as_ref().map(CuttingRig::to_bytes),
+        }
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot) -> CallResult {
+        let rig = match &snapshot.rig {
+            Some(bytes) => {
+                let threads = match snapshot.values[vr::THREADS as usize] {
+                    Value::Integer(n) => n.max(1) as usize,
+                    _ => 1,
+                };
+                Some(
+                    CuttingRig::from_bytes(bytes, threads)
+                        .map_err(|e| error(format!("fmi2SetFMUstate: {e}")))?,
+                )
+            }
+            None => None,
+        };
+        self.state = snapshot.state;
+        self.values = snapshot.values.clone();
+        self.time = snapshot.time;
+        self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
+        self.rig = rig;
+        Ok(())
+    }
+}
+
+fn kind_name(value: &Value) -> &'static str {
+    match value {
+        Value::Real(_) => "Real",
+        Value::Integer(_) => "Integer",
+        Value::Boolean(_) => "Boolean",
+        Value::String(_) => "String",
+    }
+}
+
+/// Finite, and within the declared min/max.
+fn check_range(v: &Variable, value: &Value) -> CallResult {
+    let bad = |what: String| error(format!("`{}` = {what}", v.name));
+    match (v.kind, value) {
+        (Kind::Real { min, max, .. }, Value::Real(x)) => {
+            if !x.is_finite() {
+                return Err(bad(format!("{x}: not a finite number")));
+            }
+            if min.is_some_and(|m| *x < m) || max.is_some_and(|m| *x > m) {
+                return Err(bad(format!(
+                    "{x}: outside {} to {}",
+                    min.map_or("-inf".into(), |m| m.to_string()),
+                    max.map_or("inf".into(), |m| m.to_string())
+                )));
+            }
+        }
+        (Kind::Integer { min, max, .. }, Value::Integer(n))
+            if min.is_some_and(|m| *n < m) || max.is_some_and(|m| *n > m) =>
+        {
+            return Err(bad(format!(
+                "{n}: outside {} to {}",
+                min.map_or("-inf".into(), |m| m.to_string()),
+                max.map_or("inf".into(), |m| m.to_string())
+            )));
+        }
+        _ => {}
+    }
+    Ok(())
+}

@@ -1,0 +1,554 @@
+//! The FMU's variables: one table that the FMI functions read and write through and that
+//! `modelDescription.xml` is generated from, so the two cannot drift apart.
+
+/// What a variable is for (FMI 2 causality) and when it may change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Fixed before initialisation ends (FMI: parameter, variability fixed).
+    Parameter,
+    /// Set by the master between steps (FMI: input, continuous).
+    Input,
+    /// Computed by the FMU (FMI: output).
+    Output,
+}
+
+/// The FMI 2 base type and start value of a variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    Real {
+        start: f64,
+        unit: &'static str,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        start: i32,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean {
+        start: bool,
+    },
+    String {
+        start: &'static str,
+    },
+}
+
+/// One row of the table. The value reference is the row's index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub causality: Causality,
+    pub kind: Kind,
+    pub description: &'static str,
+}
+
+const fn real(
+    name: &'static str,
+    causality: Causality,
+    start: f64,
+    unit: &'static str,
+    range: (Option<f64>, Option<f64>),
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        causality,
+        kind: Kind::Real {
+            start,
+            unit,
+            min: range.0,
+            max: range.1,
+        },
+        description,
+    }
+}
+
+use Causality::{Input, Output, Parameter};
+
+const NONE: (Option<f64>, Option<f64>) = (None, None);
+const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
+
+/// Value references: the index in `VARIABLES`.
+pub mod vr {
+    pub const MATERIAL: u32 = 0;
+    pub const GRAIN_SCALE: u32 = 1;
+    pub const BLOCK_WIDTH: u32 = 2;
+    pub const BLOCK_HEIGHT: u32 = 3;
+    pub const SEED: u32 = 4;
+    pub const DESIGN_PENETRATION: u32 = 5;
+    pub const TIP_WIDTH: u32 = 6;
+    pub const FLANK_ANGLE: u32 = 7;
+    pub const RATE_SCALE: u32 = 8;
+    pub const DAMPING: u32 = 9;
+    pub const TOOL_FRICTION: u32 = 10;
+    pub const THREADS: u32 = 11;
+    pub const PENETRATION: u32 = 12;
+    pub const LATERAL_POSITION: u32 = 13;
+    pub const NORMAL_FORCE: u32 = 14;
+    pub const MEAN_NORMAL_FORCE: u32 = 15;
+    pub const ENERGY: u32 = 16;
+    pub const CHIP_AREA: u32 = 17;
+    pub const MAIN_CHIP_AREA: u32 = 18;
+    pub const SPECIFIC_ENERGY: u32 = 19;
+    pub const BROKEN_BONDS: u32 = 20;
+    pub const KINETIC_ENERGY: u32 = 21;
+    pub const STABLE: u32 = 22;
+    pub const PASSES: u32 = 23;
+    pub const DEM_TIME: u32 = 24;
+    pub const PARTICLES: u32 = 25;
+}
+
+/// Every variable of the FMU, in value-reference order. Defaults are `Scene::default()`'s
+/// (a test checks it), except the loading-rate scale, which here maps master time to DEM time.
+pub const VARIABLES: &[Variable] = &[
+    Variable {
+        name: "material",
+        causality: Parameter,
+        kind: Kind::String {
+            start: "idaho-basalt",
+        },
+        description: "Built-in material name (idaho-basalt) or a material file (.toml/.json)",
+    },
+    real(
+        "grain_scale",
+        Parameter,
+        2.0,
+        "1",
+        (Some(0.2), Some(10.0)),
+        "Grain-size factor: radii and bond strengths x F; 1 is the paper's resolution (~23,500 disks)",
+    ),
+    real(
+        "block_width",
+        Parameter,
+        0.2,
+        "m",
+        (Some(1e-3), Some(10.0)),
+        "Width of the rock block",
+    ),
+    real(
+        "block_height",
+        Parameter,
+        0.07,
+        "m",
+        (Some(1e-3), Some(10.0)),
+        "Height of the rock block",
+    ),
+    Variable {
+        name: "seed",
+        causality: Parameter,
+        kind: Kind::Integer {
+            start: 1,
+            min: Some(0),
+            max: None,
+        },
+        description: "Seed of the block generator",
+    },
+    real(
+        "design_penetration",
+        Parameter,
+        0.004,
+        "m",
+        (Some(1e-5), None),
+        "Penetration the cutter's flanks are sized for; inputs may reach twice it",
+    ),
+    real(
+        "tip_width",
+        Parameter,
+        0.0084,
+        "m",
+        (Some(1e-4), Some(1.0)),
+        "Width of the cutter's flat tip",
+    ),
+    real(
+        "flank_angle",
+        Parameter,
+        20.0,
+        "deg",
+        (Some(0.0), Some(80.0)),
+        "Flank inclination from the vertical",
+    ),
+    real(
+        "rate_scale",
+        Parameter,
+        25.0,
+        "1",
+        (Some(1.0), Some(1e6)),
+        "Loading-rate scaling: a communication step h advances the DEM by h / rate_scale",
+    ),
+    real(
+        "damping",
+        Parameter,
+        0.7,
+        "1",
+        (Some(0.0), Some(0.999)),
+        "PFC local damping coefficient",
+    ),
+    real(
+        "tool_friction",
+        Parameter,
+        0.0,
+        "1",
+        (Some(0.0), Some(10.0)),
+        "Friction coefficient between cutter and rock",
+    ),
+    Variable {
+        name: "threads",
+        causality: Parameter,
+        kind: Kind::Integer {
+            start: 1,
+            min: Some(1),
+            max: Some(256),
+        },
+        description: "Worker threads of this instance (results do not depend on it)",
+    },
+    real(
+        "penetration",
+        Input,
+        0.0,
+        "m",
+        NONE,
+        "Depth of the active cutter's tip below the surface it started from (negative: above)",
+    ),
+    real(
+        "lateral_position",
+        Input,
+        0.08,
+        "m",
+        POSITIVE,
+        "Lateral position of the active cutter from the block's left side; change it only with the cutter out of the rock",
+    ),
+    real(
+        "normal_force",
+        Output,
+        0.0,
+        "N",
+        NONE,
+        "Vertical force of the rock on the cutter at the end of the step (1 m deep slice)",
+    ),
+    real(
+        "mean_normal_force",
+        Output,
+        0.0,
+        "N",
+        NONE,
+        "The normal force averaged over the last step",
+    ),
+    real(
+        "energy",
+        Output,
+        0.0,
+        "J",
+        NONE,
+        "Work done by all cutters so far (1 m deep slice)",
+    ),
+    real(
+        "chip_area",
+        Output,
+        0.0,
+        "m2",
+        NONE,
+        "Area of all detached bonded clusters",
+    ),
+    real(
+        "main_chip_area",
+        Output,
+        0.0,
+        "m2",
+        NONE,
+        "Area of the main chip between the outermost passes; 0 without one",
+    ),
+    real(
+        "specific_energy",
+        Output,
+        0.0,
+        "J/m3",
+        NONE,
+        "energy / chip_area when a main chip formed, else 0",
+    ),
+    Variable {
+        name: "broken_bonds",
+        causality: Output,
+        kind: Kind::Integer {
+            start: 0,
+            min: None,
+            max: None,
+        },
+        description: "Bonds broken so far (tension and shear)",
+    },
+    real(
+        "kinetic_energy",
+        Output,
+        0.0,
+        "J",
+        NONE,
+        "Kinetic energy of the particles",
+    ),
+    Variable {
+        name: "stable",
+        causality: Output,
+        kind: Kind::Boolean { start: true },
+        description: "False once the integration diverged (the instance then fails its steps)",
+    },
+    Variable {
+        name: "passes",
+        causality: Output,
+        kind: Kind::Integer {
+            start: 0,
+            min: None,
+            max: None,
+        },
+        description: "Passes so far (each lateral position is one pass)",
+    },
+    real(
+        "dem_time",
+        Output,
+        0.0,
+        "s",
+        NONE,
+        "Simulated DEM time (master time / rate_scale)",
+    ),
+    Variable {
+        name: "particles",
+        causality: Output,
+        kind: Kind::Integer {
+            start: 0,
+            min: None,
+            max: None,
+        },
+        description: "Disks in the block",
+    },
+];
+
+/// The log categories the FMU declares and uses.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Errors: bad values, wrong call sequence, divergence",
+    ),
+    ("logStatusWarning", "Warnings"),
+    ("logEvents", "Instantiation, initialisation, passes"),
+    ("logCalls", "Every FMI call"),
+];
+
+/// Units used by `VARIABLES`, with their SI base-unit exponents (and factor for degrees).
+const UNITS: &[(&str, &str)] = &[
+    ("m", r#"<BaseUnit m="1"/>"#),
+    ("m2", r#"<BaseUnit m="2"/>"#),
+    ("s", r#"<BaseUnit s="1"/>"#),
+    ("N", r#"<BaseUnit kg="1" m="1" s="-2"/>"#),
+    ("J", r#"<BaseUnit kg="1" m="2" s="-2"/>"#),
+    ("J/m3", r#"<BaseUnit kg="1" m="-1" s="-2"/>"#),
+    (
+        "deg",
+        r#"<BaseUnit rad="1" factor="0.017453292519943295"/>"#,
+    ),
+    ("1", "<BaseUnit/>"),
+];
+
+pub const MODEL_IDENTIFIER: &str = "rockcut";
+
+/// The variable with value reference `vr`.
+pub fn variable(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.get(vr as usize)
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn fmt_real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// The `<ModelVariables>`, `<UnitDefinitions>`, … body; the GUID is a hash of it.
+fn body() -> String {
+    let mut units = String::from("  <UnitDefinitions>\n");
+    for (name, base) in UNITS {
+        units += &format!("    <Unit name=\"{}\">{base}</Unit>\n", escape(name));
+    }
+    units += "  </UnitDefinitions>\n";
+    let mut categories = String::from("  <LogCategories>\n");
+    for (name, description) in LOG_CATEGORIES {
+        categories += &format!(
+            "    <Category name=\"{name}\" description=\"{}\"/>\n",
+            escape(description)
+        );
+    }
+    categories += "  </LogCategories>\n";
+    let mut variables = String::from("  <ModelVariables>\n");
+    let mut outputs = Vec::new();
+    for (k, v) in VARIABLES.iter().enumerate() {
+        let (causality, variability) = match (v.causality, v.kind) {
+            (Causality::Parameter, _) => ("parameter", "fixed"),
+            (Causality::Input, _) => ("input", "continuous"),
+            (Causality::Output, Kind::Real { .. }) => ("output", "continuous"),
+            (Causality::Output, _) => ("output", "discrete"),
+        };
+        if v.causality == Causality::Output {
+            outputs.push(k + 1);
+        }
+        let initial = match v.causality {
+            Causality::Parameter | Causality::Output => " initial=\"exact\"",
+            Causality::Input => "",
+        };
+        let element = match v.kind {
+            Kind::Real {
+                start,
+                unit,
+                min,
+                max,
+            } => {
+                let mut attrs = format!("unit=\"{}\"", escape(unit));
+                if let Some(m) = min {
+                    attrs += &format!(" min=\"{}\"", fmt_real(m));
+                }
+                if let Some(m) = max {
+                    attrs += &format!(" max=\"{}\"", fmt_real(m));
+                }
+                format!("<Real {attrs} start=\"{}\"/>", fmt_real(start))
+            }
+            Kind::Integer { start, min, max } => {
+                let mut attrs = String::new();
+                if let Some(m) = min {
+                    attrs += &format!("min=\"{m}\" ");
+                }
+                if let Some(m) = max {
+                    attrs += &format!("max=\"{m}\" ");
+                }
+                format!("<Integer {attrs}start=\"{start}\"/>")
+            }
+            Kind::Boolean { start } => format!("<Boolean start=\"{start}\"/>"),
+            Kind::String { start } => format!("<String start=\"{}\"/>", escape(start)),
+        };
+        variables += &format!(
+            "    <!-- index {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{k}\" \
+             causality=\"{causality}\" variability=\"{variability}\"{initial} \
+             description=\"{}\">\n      {element}\n    </ScalarVariable>\n",
+            k + 1,
+            v.name,
+            escape(v.description)
+        );
+    }
+    variables += "  </ModelVariables>\n";
+    let mut structure = String::from("  <ModelStructure>\n    <Outputs>\n");
+    for index in outputs {
+        structure += &format!("      <Unknown index=\"{index}\"/>\n");
+    }
+    structure += "    </Outputs>\n  </ModelStructure>\n";
+    format!("{units}{categories}{variables}{structure}")
+}
+
+/// FNV-1a, for a GUID that changes whenever the interface does.
+fn fnv1a(bytes: &[u8], seed: u64) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325 ^ seed, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The GUID of this build's interface: a hash of the variable table and the version.
+pub fn guid() -> String {
+    let text = format!("{}{}", env!("CARGO_PKG_VERSION"), body());
+    let (a, b) = (fnv1a(text.as_bytes(), 0), fnv1a(text.as_bytes(), 1));
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// `modelDescription.xml`, generated from `VARIABLES`.
+pub fn model_description() -> String {
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->\n\
+         <fmiModelDescription fmiVersion=\"2.0\" modelName=\"rockcut\" guid=\"{guid}\" \
+         description=\"2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): \
+         penetration in; normal force, energy and chip area out\" generationTool=\"rockcut {version}\" \
+         version=\"{version}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n\
+         \x20 <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" \
+         canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" \
+         maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" \
+         canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" \
+         canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" \
+         providesDirectionalDerivative=\"false\"/>\n\
+         {body}\
+         </fmiModelDescription>\n",
+        guid = guid(),
+        version = env!("CARGO_PKG_VERSION"),
+        body = body()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::description::Scene;
+
+    fn start_real(vr: u32) -> f64 {
+        match variable(vr).unwrap().kind {
+            Kind::Real { start, .. } => start,
+            _ => panic!("not a Real"),
+        }
+    }
+
+    #[test]
+    fn value_references_name_the_right_rows() {
+        let names = [
+            (vr::MATERIAL, "material"),
+            (vr::GRAIN_SCALE, "grain_scale"),
+            (vr::SEED, "seed"),
+            (vr::DESIGN_PENETRATION, "design_penetration"),
+            (vr::THREADS, "threads"),
+            (vr::PENETRATION, "penetration"),
+            (vr::LATERAL_POSITION, "lateral_position"),
+            (vr::NORMAL_FORCE, "normal_force"),
+            (vr::ENERGY, "energy"),
+            (vr::CHIP_AREA, "chip_area"),
+            (vr::STABLE, "stable"),
+            (vr::PARTICLES, "particles"),
+        ];
+        for (vr, name) in names {
+            assert_eq!(variable(vr).unwrap().name, name);
+        }
+        assert_eq!(VARIABLES.len(), vr::PARTICLES as usize + 1);
+    }
+
+    #[test]
+    fn parameter_defaults_are_the_scene_defaults() {
+        let s = Scene::default();
+        assert_eq!(start_real(vr::GRAIN_SCALE), s.grain_scale);
+        assert_eq!(start_real(vr::BLOCK_WIDTH), s.block_width_m);
+        assert_eq!(start_real(vr::BLOCK_HEIGHT), s.block_height_m);
+        assert_eq!(start_real(vr::DESIGN_PENETRATION), s.lcm.penetration_m);
+        assert_eq!(start_real(vr::TIP_WIDTH), s.lcm.tip_width_m);
+        assert_eq!(start_real(vr::FLANK_ANGLE), s.lcm.flank_angle_deg);
+        assert_eq!(start_real(vr::RATE_SCALE), s.lcm.rate_scale);
+        assert_eq!(start_real(vr::DAMPING), s.lcm.sim.damping);
+        assert_eq!(start_real(vr::TOOL_FRICTION), s.lcm.tool_friction);
+        let [x1, _] = s.lcm.pass_positions(s.block_width_m).into();
+        assert_eq!(start_real(vr::LATERAL_POSITION), x1);
+    }
+
+    #[test]
+    fn the_committed_model_description_is_the_table_s() {
+        let committed = include_str!("../../fmu/modelDescription.xml");
+        assert!(
+            committed == model_description(),
+            "fmu/modelDescription.xml is stale: run `cargo xtask generate` and commit it"
+        );
+    }
+
+    #[test]
+    fn the_guid_follows_the_table() {
+        assert_eq!(guid(), guid());
+        assert_eq!(guid().len(), 38);
+        assert!(model_description().contains(&guid()));
+    }
+}

@@ -1,0 +1,301 @@
+//! The packaged FMU (`cargo xtask fmu`) driven by fmpy the way a machine model or the LCM rig
+//! drives it (`tests/fmu/fmu_rig.py`), and imported by the Rust `fmi` crate.
+//!
+//! fmpy and scipy come from a virtual environment in `target/ffi/venv`, made on first use
+//! (or from the Python named by `ROCKCUT_PYTHON`).
+
+use rockcut::rig::CuttingRig;
+use rockcut::scene::cutter::Pass;
+use rockcut::scene::description::Scene;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn ffi_target() -> PathBuf {
+    root().join("target/ffi")
+}
+
+fn run(cmd: &mut Command) -> String {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{cmd:?} did not start: {e}"));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The FMU, packaged once per test binary in its own target folder.
+fn fmu() -> &'static Path {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let out = ffi_target().join("rockcut.fmu");
+        run(
+            Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+                .current_dir(root())
+                .env("CARGO_TARGET_DIR", ffi_target())
+                .args(["run", "--quiet", "--package", "xtask", "--", "fmu", "--out"])
+                .arg(&out),
+        );
+        out
+    })
+}
+
+/// A Python with fmpy and scipy.
+fn python() -> &'static Path {
+    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
+    PYTHON.get_or_init(|| {
+        if let Ok(p) = std::env::var("ROCKCUT_PYTHON") {
+            return PathBuf::from(p);
+        }
+        let venv = ffi_target().join("venv");
+        let python = venv.join("bin/python");
+        let ready = Command::new(&python)
+            .args(["-c", "import fmpy, scipy"])
+            .status()
+            .is_ok_and(|s| s.success());
+        if !ready {
+            run(Command::new("python3").args(["-m", "venv"]).arg(&venv));
+            run(Command::new(&python).args(["-m", "pip", "install", "--quiet", "fmpy", "scipy"]));
+        }
+        python
+    })
+}
+
+/// Runs a subcommand of fmu_rig.py; its JSON answer.
+fn fmu_rig(args: &[&str]) -> Value {
+    let out = run(Command::new(python())
+        .arg(root().join("tests/fmu/fmu_rig.py"))
+        .args(args));
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+/// The coarse block of the scene tests (about 750 disks, 8 × 3.5 cm), as FMU parameters.
+fn coarse_parameters(rate_scale: f64) -> Value {
+    json!({
+        "grain_scale": 2.5, "block_width": 0.08, "block_height": 0.035, "seed": 3,
+        "design_penetration": 0.004, "rate_scale": rate_scale,
+    })
+}
+
+/// The scene the FMU builds from `coarse_parameters`.
+fn coarse_scene(rate_scale: f64) -> Scene {
+    let mut scene = Scene {
+        grain_scale: 2.5,
+        block_width_m: 0.08,
+        block_height_m: 0.035,
+        seed: 3,
+        ..Scene::default()
+    };
+    scene.lcm.penetration_m = 0.004;
+    scene.lcm.rate_scale = rate_scale;
+    scene.lcm.spacing_m = scene.lcm.tip_width_m;
+    scene
+}
+
+fn rig_of(scene: &Scene) -> CuttingRig {
+    let material = scene.material().unwrap();
+    let block = scene.block(&material).unwrap();
+    CuttingRig::new(&material, &block, &scene.lcm).unwrap()
+}
+
+/// The real-time (unscaled) disc profile of a pass: what a machine model would send.
+fn real_time_pass(scene: &Scene) -> Pass {
+    Pass {
+        rate_scale: 1.0,
+        ..scene.lcm.pass()
+    }
+}
+
+/// Two passes at `x1` and `x1 + s`, each sampled at `n` communication points of the real-time
+/// disc profile: the `[x, p]` inputs per step and the step h.
+fn two_pass_inputs(scene: &Scene, x1: f64, s: f64, n: usize) -> (f64, Vec<[f64; 2]>) {
+    let pass = real_time_pass(scene);
+    let h = pass.duration_s() / n as f64;
+    let mut steps = Vec::new();
+    for x in [x1, x1 + s] {
+        for k in 1..=n {
+            steps.push([x, pass.depth_at(k as f64 * h)]);
+        }
+    }
+    (h, steps)
+}
+
+fn write_spec(name: &str, parameters: Value, h: f64, steps: &[[f64; 2]]) -> PathBuf {
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.json"));
+    let spec = json!({"parameters": parameters, "h": h, "steps": steps});
+    std::fs::write(&path, spec.to_string()).unwrap();
+    path
+}
+
+#[test]
+fn fmpy_finds_no_problem_in_the_fmu() {
+    let answer = fmu_rig(&["validate", fmu().to_str().unwrap()]);
+    assert_eq!(answer["problems"], json!([]), "{answer}");
+}
+
+#[test]
+fn the_lcm_rig_through_fmpy_gives_the_rust_api_s_numbers_to_the_last_bit() {
+    let rate = 50.0;
+    let scene = coarse_scene(rate);
+    for spacing in [0.02, 0.03] {
+        let (h, steps) = two_pass_inputs(&scene, 0.025, spacing, 40);
+        let spec = write_spec(
+            &format!("bitwise-{spacing}"),
+            coarse_parameters(rate),
+            h,
+            &steps,
+        );
+        let answer = fmu_rig(&["rig", fmu().to_str().unwrap(), spec.to_str().unwrap()]);
+        let trace = answer["trace"].as_array().unwrap();
+
+        let mut rig = rig_of(&scene);
+        rig.set_lateral_position(steps[0][0]).unwrap();
+        for (k, &[x, p]) in steps.iter().enumerate() {
+            rig.set_lateral_position(x).unwrap();
+            rig.advance(h / rate, p).unwrap();
+            let o = rig.outputs();
+            let fmu = &trace[k];
+            let pairs = [
+                ("normal_force", o.normal_force_n),
+                ("mean_normal_force", o.mean_normal_force_n),
+                ("energy", o.work_j),
+                ("chip_area", o.chip_area_m2),
+                ("main_chip_area", o.main_chip_area_m2),
+                ("specific_energy", o.specific_energy_j_per_m3),
+                ("kinetic_energy", o.kinetic_energy_j),
+                ("dem_time", rig.simulation().time_s()),
+            ];
+            for (name, rust) in pairs {
+                let through_fmu = fmu[name].as_f64().unwrap();
+                assert_eq!(
+                    through_fmu.to_bits(),
+                    rust.to_bits(),
+                    "s = {spacing} m, step {k}, {name}: FMU {through_fmu:e}, Rust {rust:e}"
+                );
+            }
+            assert_eq!(fmu["broken_bonds"], json!(o.broken_bonds), "step {k}");
+            assert_eq!(fmu["passes"], json!(o.passes), "step {k}");
+        }
+        let last = trace.last().unwrap();
+        assert_eq!(last["passes"], json!(2));
+        assert!(last["broken_bonds"].as_u64().unwrap() > 0);
+    }
+}
+
+#[test]
+fn calling_sequence_violations_get_fmi2error_and_the_process_lives_on() {
+    let scene = coarse_scene(50.0);
+    let (h, steps) = two_pass_inputs(&scene, 0.025, 0.02, 40);
+    let spec = write_spec("violations", coarse_parameters(50.0), h, &steps);
+    let answer = fmu_rig(&[
+        "violations",
+        fmu().to_str().unwrap(),
+        spec.to_str().unwrap(),
+    ]);
+    let answer = answer.as_object().unwrap();
+    println!("{answer:#?}");
+    assert_eq!(answer["process alive"], json!("ok"));
+    for (call, outcome) in answer {
+        if call == "process alive" {
+            continue;
+        }
+        let outcome = outcome.as_str().unwrap();
+        let refused = outcome.contains("status 3") || call == "wrong GUID";
+        assert!(refused, "{call}: {outcome}");
+        assert!(
+            outcome.starts_with("error") || outcome.starts_with("status"),
+            "{call}: {outcome}"
+        );
+    }
+    assert!(answer.len() >= 12, "every violation was tried");
+}
+
+#[test]
+fn a_rolled_back_or_deserialized_state_repeats_the_steps_bit_identically() {
+    let scene = coarse_scene(50.0);
+    let (h, steps) = two_pass_inputs(&scene, 0.025, 0.02, 20);
+    let spec = write_spec("rollback", coarse_parameters(50.0), h, &steps);
+    let state = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu-state.bin");
+    let (fmu, spec, state) = (
+        fmu().to_str().unwrap(),
+        spec.to_str().unwrap(),
+        state.to_str().unwrap(),
+    );
+    let rollback = fmu_rig(&["rollback", fmu, spec, state]);
+    assert_eq!(rollback["first"], rollback["again"]);
+    assert!(!rollback["first"].as_array().unwrap().is_empty());
+    // A new process: deserialize, set, and repeat.
+    let resumed = fmu_rig(&["resume", fmu, spec, state]);
+    assert_eq!(resumed["resumed"], rollback["first"]);
+}
+
+#[test]
+fn two_hundred_load_instantiate_free_cycles_leave_the_thread_count_where_it_was() {
+    let answer = fmu_rig(&["cycles", fmu().to_str().unwrap(), "200"]);
+    assert_eq!(answer["before"], answer["after"], "{answer}");
+    assert_eq!(answer["cycles"], json!(200));
+}
+
+#[test]
+fn simulate_fmu_with_an_input_signal_matches_the_reference_result() {
+    let answer = fmu_rig(&[
+        "simulate",
+        fmu().to_str().unwrap(),
+        root().join("tests/fmu/reference.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(answer["rows"], json!(41), "{answer}");
+    assert_eq!(answer["outlier_fraction"], json!(0.0), "{answer}");
+}
+
+#[test]
+fn the_rust_fmi_crate_imports_the_packaged_fmu_and_runs_steps() {
+    use fmi::fmi2::import::Fmi2Import;
+    use fmi::fmi2::instance::{CoSimulation, Common};
+    use fmi::traits::{FmiImport, FmiInstance};
+
+    let import = fmi::import::from_path::<Fmi2Import>(fmu()).unwrap();
+    let vr = |name: &str| {
+        import
+            .model_description()
+            .get_model_variables()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .value_reference
+    };
+    let (grain, width, height, lateral) = (
+        vr("grain_scale"),
+        vr("block_width"),
+        vr("block_height"),
+        vr("lateral_position"),
+    );
+    let (penetration, energy) = (vr("penetration"), vr("energy"));
+    let mut instance = import.instantiate_cs("rust-fmi", false, false).unwrap();
+    Common::set_real(
+        &mut instance,
+        &[grain, width, height, lateral],
+        &[5.0, 0.04, 0.02, 0.014],
+    )
+    .unwrap();
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, Some(0.01)).unwrap();
+    FmiInstance::exit_initialization_mode(&mut instance).unwrap();
+    let mut t = 0.0;
+    for k in 1..=5 {
+        Common::set_real(&mut instance, &[penetration], &[0.0003 * k as f64]).unwrap();
+        instance.do_step(t, 1e-3, true).unwrap();
+        t += 1e-3;
+    }
+    let mut out = [0.0];
+    Common::get_real(&mut instance, &[energy], &mut out).unwrap();
+    assert!(out[0] > 0.0, "the cutter did work: {}", out[0]);
+    // A step past the stop time is refused.
+    assert!(instance.do_step(t, 1.0, true).is_err());
+}
