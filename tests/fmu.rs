@@ -191,6 +191,79 @@ fn the_lcm_rig_through_fmpy_gives_the_rust_api_s_numbers_to_the_last_bit() {
     }
 }
 
+/// Against the CLI's run of the same scene (the exact disc profile, `scene::lcm`'s way), over
+/// the elastic start of pass 1. The master samples the real-time profile p(τ) every h and the
+/// FMU joins the samples by straight lines, so the tip path is off by δ(τ) with
+/// |δ| ≤ a h²/8 (a = max |p''|), and δ goes up and down once per step. The work then differs by
+/// at most F_max · (total variation of δ ≤ a h T / 4) + K · max|δ| · p_max (K ≈ F_max / p_max):
+///
+///   tol(h) = F_max · a · h · (T/4 + h/8),
+///
+/// which shrinks with h. (After bonds start to break, the run is chaotic: whole-cut numbers
+/// differ by ~20 % between step sizes, as `docs/fmu.md` reports, so this is where a tolerance
+/// can be derived at all.)
+#[test]
+fn fmu_work_is_within_the_derived_tolerance_of_the_cli_s_and_the_tolerance_shrinks_with_h() {
+    let rate = 5.0;
+    let scene = coarse_scene(rate);
+    let x = 0.03;
+    let pass = scene.lcm.pass();
+    // The elastic phase: before the first break under the cutter on the exact profile.
+    let mut probe = rig_of(&scene);
+    probe.set_lateral_position(x).unwrap();
+    let under_cutter =
+        |b: &rockcut::contact::BondBreak| (b.position.x - x).abs() < 0.02 && b.position.y > -0.01;
+    while !probe.simulation().breaks.iter().any(under_cutter) {
+        probe
+            .advance_along(pass.duration_s() / 2000.0, &|t| pass.depth_at(t))
+            .unwrap();
+    }
+    let t_dem = 0.8 * probe.outputs().time_s;
+    let mut exact = rig_of(&scene);
+    exact.set_lateral_position(x).unwrap();
+    exact.advance_along(t_dem, &|t| pass.depth_at(t)).unwrap();
+    let w_exact = exact.outputs().work_j;
+
+    // Master (real) time: the FMU maps a step h to h / rate_scale of DEM time.
+    let real = real_time_pass(&scene);
+    let t_master = rate * t_dem;
+    let fine = t_master / 4000.0;
+    let a = (1..4000)
+        .map(|k| {
+            let t = k as f64 * fine;
+            (real.depth_at(t + fine) - 2.0 * real.depth_at(t) + real.depth_at(t - fine)).abs()
+                / (fine * fine)
+        })
+        .fold(0.0, f64::max);
+    let mut rows = Vec::new();
+    for n in [8usize, 32, 128] {
+        let h = t_master / n as f64;
+        let steps: Vec<[f64; 2]> = (1..=n).map(|k| [x, real.depth_at(k as f64 * h)]).collect();
+        let spec = write_spec(&format!("elastic-{n}"), coarse_parameters(rate), h, &steps);
+        let answer = fmu_rig(&["rig", fmu().to_str().unwrap(), spec.to_str().unwrap()]);
+        let trace = answer["trace"].as_array().unwrap();
+        let f_max = trace
+            .iter()
+            .map(|o| o["normal_force"].as_f64().unwrap())
+            .fold(0.0, f64::max);
+        let w = trace.last().unwrap()["energy"].as_f64().unwrap();
+        let tolerance = f_max * a * h * (t_master / 4.0 + h / 8.0);
+        println!(
+            "h = {h:.3e} s: FMU work {w:.6} J, CLI {w_exact:.6} J, |Δ| = {:.2e} J, tolerance \
+             {tolerance:.2e} J",
+            (w - w_exact).abs()
+        );
+        rows.push(((w - w_exact).abs(), tolerance));
+    }
+    for (error, tolerance) in &rows {
+        assert!(error <= tolerance, "{rows:?}");
+    }
+    assert!(
+        rows[2].1 < rows[0].1 / 10.0,
+        "the tolerance shrinks with h: {rows:?}"
+    );
+}
+
 #[test]
 fn calling_sequence_violations_get_fmi2error_and_the_process_lives_on() {
     let scene = coarse_scene(50.0);
