@@ -127,6 +127,31 @@ pub fn find_debris(
     debris
 }
 
+/// Particles that have lost more than `fraction` of their bonds: the crushed zone under a
+/// cutter and the faces of cracks. A chip criterion that ignores bonds touching them treats a
+/// slab held only through crushed material as detached (`docs/reproduction.md`).
+pub fn damaged_particles(
+    particles: usize,
+    intact_bonds: &[(u32, u32)],
+    broken_bonds: impl Iterator<Item = (u32, u32)>,
+    fraction: Real,
+) -> Vec<bool> {
+    let (mut intact, mut broken) = (vec![0u32; particles], vec![0u32; particles]);
+    for &(i, j) in intact_bonds {
+        intact[i as usize] += 1;
+        intact[j as usize] += 1;
+    }
+    for (i, j) in broken_bonds {
+        broken[i as usize] += 1;
+        broken[j as usize] += 1;
+    }
+    intact
+        .iter()
+        .zip(&broken)
+        .map(|(&a, &b)| a + b > 0 && b as Real > fraction * (a + b) as Real)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,6 +173,27 @@ mod tests {
         assert_eq!(d.fines, 1);
         assert!((d.fines_area_m2 - PI).abs() < 1e-12);
         assert!((d.chip_area_m2() - 5.0 * PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_slab_held_only_through_crushed_particles_comes_loose_when_they_are_ignored() {
+        // Slab 0–1–2 hangs on the base (anchored 4) through particle 3, which lost 3 of 4 bonds.
+        let positions: Vec<Vec2> = (0..5).map(|k| Vec2::new(k as f64, 0.0)).collect();
+        let intact = [(0, 1), (1, 2), (2, 3), (3, 4)];
+        let broken = [(3, 0), (3, 1), (3, 2)].into_iter();
+        let mut anchored = vec![false; 5];
+        anchored[4] = true;
+        let damaged = damaged_particles(5, &intact, broken, 0.5);
+        assert_eq!(damaged, vec![false, false, false, true, false]);
+        let strict = find_debris(&positions, &[0.5; 5], intact.iter().copied(), &anchored);
+        assert!(strict.chips.is_empty());
+        let through_sound = intact
+            .iter()
+            .copied()
+            .filter(|&(i, j)| !damaged[i as usize] && !damaged[j as usize]);
+        let loose = find_debris(&positions, &[0.5; 5], through_sound, &anchored);
+        assert_eq!(loose.chips.len(), 1);
+        assert_eq!(loose.chips[0].particles, vec![0, 1, 2]);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! work and chips back. `run_lcm` drives it along the disc profile; the C ABI and the FMU wrap
 //! exactly this object, so every front end measures the same way.
 
-use crate::chips::{Debris, find_debris};
+use crate::chips::{Debris, damaged_particles, find_debris};
 use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -17,7 +17,7 @@ use crate::wall::Wall;
 use serde::{Deserialize, Serialize};
 
 const STATE_MAGIC: &[u8; 8] = b"RCUTRIG\0";
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 /// The cutter's section and contact properties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -149,6 +149,7 @@ pub struct CuttingRig {
     anchored: Vec<bool>,
     record_every_steps: u64,
     main_chip_min_particles: usize,
+    chip_damage_threshold: Option<Real>,
     /// The scene's two pass positions and depth profile, for hosts that drive an LCM.
     planned_passes: [Real; 2],
     pass_profile: PassState,
@@ -204,6 +205,7 @@ impl CuttingRig {
             planned_passes: params.pass_positions(width_m).into(),
             pass_profile: params.pass().into(),
             main_chip_min_particles: params.main_chip_min_particles,
+            chip_damage_threshold: params.chip_damage_threshold,
             passes: Vec::new(),
             cutter: None,
             lateral_position_m: Real::NAN,
@@ -635,18 +637,38 @@ impl CuttingRig {
     }
 
     fn update_debris(&mut self) {
-        let p = &self.sim.particles;
-        self.debris = find_debris(
-            &p.pos,
-            &p.radius,
-            self.sim
-                .contacts()
-                .iter()
-                .filter(|c| c.bond == BondState::Intact)
-                .map(|c| (c.i, c.j)),
-            &self.anchored,
-        );
+        self.debris = debris_of(&self.sim, &self.anchored, self.chip_damage_threshold);
     }
+}
+
+/// What has come loose in `sim`: bonded clusters holding no `anchored` particle, with bonds
+/// touching damaged particles ignored when a damage threshold is given (`LcmParams`).
+pub fn debris_of(sim: &Simulation, anchored: &[bool], damage_threshold: Option<Real>) -> Debris {
+    let p = &sim.particles;
+    let intact: Vec<(u32, u32)> = sim
+        .contacts()
+        .iter()
+        .filter(|c| c.bond == BondState::Intact)
+        .map(|c| (c.i, c.j))
+        .collect();
+    let damaged = damage_threshold
+        .map(|f| damaged_particles(p.len(), &intact, sim.breaks.iter().map(|b| (b.i, b.j)), f));
+    let sound = |&(i, j): &(u32, u32)| {
+        damaged
+            .as_ref()
+            .is_none_or(|d| !d[i as usize] && !d[j as usize])
+    };
+    find_debris(
+        &p.pos,
+        &p.radius,
+        intact.iter().copied().filter(sound),
+        anchored,
+    )
+}
+
+/// The particles a finished cut's fixed walls hold (for `debris_of` on a saved state).
+pub fn anchored_by_walls(sim: &Simulation) -> Vec<bool> {
+    anchored_particles(sim, &sim.material)
 }
 
 /// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.

@@ -46,6 +46,23 @@ enum Command {
     Cut(CutArgs),
     /// Run the cut at several spacings in parallel and find the s/p of minimum specific energy.
     Sweep(SweepArgs),
+    /// Re-count the chips of a finished cut (a `cut` output folder) under other chip criteria,
+    /// from its saved final state, without cutting again.
+    Chips(ChipsArgs),
+}
+
+#[derive(Args)]
+struct ChipsArgs {
+    /// Output folder of `rockcut cut` (holds cut.json and final_state.bin).
+    #[arg(long, default_value = "results/cut")]
+    cut_dir: PathBuf,
+    /// Damage thresholds to try, comma-separated (fractions of its bonds a particle has lost
+    /// above which it no longer connects a chip to the base); "none" is the strict criterion.
+    #[arg(long, value_delimiter = ',', default_value = "none,0.75,0.5,0.3")]
+    damage_thresholds: Vec<String>,
+    /// Smallest cluster (particles) that counts as the main chip.
+    #[arg(long, default_value_t = 10)]
+    main_chip_min_particles: usize,
 }
 
 #[derive(Args)]
@@ -311,6 +328,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => run_generate(&args),
         Command::Cut(args) => run_cut(&args),
         Command::Sweep(args) => run_sweep_command(&args),
+        Command::Chips(args) => run_chips(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -511,6 +529,67 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     let state = args.out.join("final_state.bin");
     std::fs::write(&state, sim.to_bytes()).map_err(|e| Error::io(&state, e))?;
     print_written(&args.out, started);
+    Ok(())
+}
+
+fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
+    let read = |name: &str| {
+        let path = args.cut_dir.join(name);
+        std::fs::read(&path).map_err(|e| Error::io(&path, e))
+    };
+    let cut: serde_json::Value =
+        serde_json::from_slice(&read("cut.json")?).map_err(|e| Error::Parse {
+            what: "cut.json".into(),
+            detail: e.to_string(),
+        })?;
+    let sim = rockcut::Simulation::from_bytes(&read("final_state.bin")?, 1)?;
+    let xs: Vec<f64> = cut["passes"]
+        .as_array()
+        .map(|p| p.iter().filter_map(|q| q["x_m"].as_f64()).collect())
+        .unwrap_or_default();
+    let work = cut["total_work_j_per_m"].as_f64().unwrap_or(f64::NAN);
+    let (lo, hi) = (
+        xs.iter().copied().fold(f64::INFINITY, f64::min),
+        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let anchored = rockcut::rig::anchored_by_walls(&sim);
+    println!(
+        "{}: work {work:.1} J/m, passes at {:?} m",
+        args.cut_dir.display(),
+        xs
+    );
+    for t in &args.damage_thresholds {
+        let threshold = match t.as_str() {
+            "none" => None,
+            x => Some(
+                x.parse::<f64>()
+                    .ok()
+                    .filter(|f| (0.0..=1.0).contains(f))
+                    .ok_or_else(|| {
+                        Error::invalid("--damage-thresholds", x, "\"none\" or fractions 0 to 1")
+                    })?,
+            ),
+        };
+        let debris = rockcut::rig::debris_of(&sim, &anchored, threshold);
+        let main = debris.chips.iter().find(|c| {
+            c.particles.len() >= args.main_chip_min_particles
+                && c.centroid.x > lo
+                && c.centroid.x < hi
+        });
+        let area = debris.chip_area_m2();
+        println!(
+            "  damage threshold {:>5}: chips {area:.3e} m² ({} clusters, {} fines), main chip {}, \
+             specific energy {}",
+            t,
+            debris.chips.len(),
+            debris.fines,
+            main.map_or("none".into(), |c| format!("{:.3e} m²", c.area_m2)),
+            main.map_or("— (groove)".into(), |_| format!(
+                "{:.3e} J/m³",
+                work / area
+            )),
+        );
+    }
     Ok(())
 }
 

@@ -36,6 +36,10 @@ pub struct LcmParams {
     pub record_every_steps: u64,
     /// Smallest detached cluster (particles) that counts as the main chip between the grooves.
     pub main_chip_min_particles: usize,
+    /// Chip criterion. None: a chip is a bonded cluster not connected to the base. Some(f):
+    /// bonds touching a particle that lost more than the fraction f of its bonds (crushed zone,
+    /// crack faces) do not connect, so a slab hanging on crushed material counts as detached.
+    pub chip_damage_threshold: Option<Real>,
     pub sim: SimConfig,
 }
 
@@ -52,6 +56,7 @@ impl Default for LcmParams {
             tool_friction: 0.0,
             record_every_steps: 100,
             main_chip_min_particles: 10,
+            chip_damage_threshold: None,
             sim: SimConfig::default(),
         }
     }
@@ -114,6 +119,9 @@ impl LcmParams {
             ));
         }
         check_range("tool_friction", self.tool_friction, 0.0, 10.0, "0 to 10")?;
+        if let Some(f) = self.chip_damage_threshold {
+            check_range("chip_damage_threshold", f, 0.0, 1.0, "0 to 1")?;
+        }
         if self.record_every_steps == 0 {
             return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
         }

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Benchmark and reproduction run: the paper's Table 2 at its resolution (grain scale 1,
+# ~23,400 disks), two single-threaded cases at a time on the machine's two cores.
+#
+#   benches/table2.sh [rate-scale]        (default 12.5; writes results/table2-r<R>/)
+#
+# Each case writes cut.json (with wall_time_s and steps), the force curves, the pictures and
+# final_state.bin. Particle-steps per second = particles × steps / wall_time_s.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+R=${1:-12.5}
+cargo build --release --quiet
+bin=target/release/rockcut
+out=results/table2-r$R
+mkdir -p "$out"
+run() { # penetration-mm spacing-mm
+  local dir=$out/p$1-s$2
+  [[ -f $dir/cut.json ]] && return
+  rm -rf "$dir"
+  "$bin" cut --grain-scale 1 --rate-scale "$R" --threads 1 --penetration-mm "$1" \
+    --spacing-mm "$2" --specimen-cache specimens --out "$dir" > "$dir.log" 2>&1
+}
+# The block is generated once (by the first case) and then read from specimens/.
+run 4 40
+queue_a() { run 4 30; run 5 40; run 5 55; }
+queue_b() { run 4 50; run 4 63.5; run 5 50; run 5 61; }
+queue_a & queue_b & wait
+for f in "$out"/*/cut.json; do
+  python3 - "$f" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+rate = d["particles"] * d["steps"] / d["wall_time_s"]
+print(f'{sys.argv[1]}: {d["total_work_j_per_m"]:.0f} J/m, chips {d["chip_area_m2"]:.3e} m², '
+      f'{d["chipping"]}, {d["wall_time_s"]:.0f} s, {rate:.3e} particle-steps/s')
+PY
+done
