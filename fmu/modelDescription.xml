@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{a2365b7b-bf6c-3a74-f6d2-a142c23d11b3}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{b30d61fc-f333-13cf-3597-bfe5e5ef8e1c}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -9,6 +9,9 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="J/m3"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
     <Unit name="deg"><BaseUnit rad="1" factor="0.017453292519943295"/></Unit>
     <Unit name="1"><BaseUnit/></Unit>
   </UnitDefinitions>
@@ -122,6 +125,30 @@
     <!-- index 26 -->
     <ScalarVariable name="particles" valueReference="25" causality="output" variability="discrete" initial="exact" description="Disks in the block">
       <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="contact_modulus" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="Micro property Ec (kn = Ec per metre of depth); 0: the named material's">
+      <Real unit="Pa" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="stiffness_ratio" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Micro property kn/ks; 0: the named material's">
+      <Real unit="1" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="bond_normal_strength" valueReference="28" causality="parameter" variability="fixed" initial="exact" description="Micro property Tn at grain scale 1 (scaled with the grains); 0: the named material's">
+      <Real unit="N/m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="bond_shear_strength" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="Micro property Ts at grain scale 1 (scaled with the grains); 0: the named material's">
+      <Real unit="N/m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="friction" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="Micro property: particle friction coefficient; 0: the named material's">
+      <Real unit="1" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="density" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Particle density; 0: the named material's">
+      <Real unit="kg/m3" min="0.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

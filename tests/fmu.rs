@@ -282,14 +282,14 @@ fn calling_sequence_violations_get_fmi2error_and_the_process_lives_on() {
             continue;
         }
         let outcome = outcome.as_str().unwrap();
-        let refused = outcome.contains("status 3") || call == "wrong GUID";
+        let refused = outcome.contains("status 3") || outcome.contains("Failed to instantiate");
         assert!(refused, "{call}: {outcome}");
         assert!(
             outcome.starts_with("error") || outcome.starts_with("status"),
             "{call}: {outcome}"
         );
     }
-    assert!(answer.len() >= 12, "every violation was tried");
+    assert!(answer.len() >= 15, "every violation was tried");
 }
 
 #[test]

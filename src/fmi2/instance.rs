@@ -2,7 +2,7 @@
 //! per instance, a mask of allowed states per function, as in the Modelica Reference-FMUs),
 //! the variable values, and the cutting rig they drive. `super` turns C calls into calls here.
 
-use super::variables::{Causality, Kind, VARIABLES, Variable, variable, vr};
+use super::variables::{Causality, Kind, MICRO_PROPERTIES, VARIABLES, Variable, variable, vr};
 use crate::error::Error;
 use crate::rig::{CuttingRig, RigOutputs};
 use crate::scene::description::{MaterialChoice, Scene};
@@ -268,6 +268,28 @@ impl Instance {
         if let Value::String(m) = &self.values[vr::MATERIAL as usize] {
             scene.material = MaterialChoice::Named(m.clone());
         }
+        // Micro properties set (non-zero) replace the named material's: the scene then carries
+        // the material inline.
+        let overrides: Vec<(&str, f64)> = MICRO_PROPERTIES
+            .iter()
+            .map(|&(vr, field)| (field, self.real(vr)))
+            .filter(|&(_, x)| x != 0.0)
+            .collect();
+        if !overrides.is_empty()
+            && let Ok(mut m) = scene.material_unscaled()
+        {
+            for (field, x) in overrides {
+                match field {
+                    "contact_modulus_pa" => m.contact_modulus_pa = x,
+                    "stiffness_ratio" => m.stiffness_ratio = x,
+                    "bond_normal_strength_n_per_m" => m.bond_normal_strength_n_per_m = x,
+                    "bond_shear_strength_n_per_m" => m.bond_shear_strength_n_per_m = x,
+                    "friction" => m.friction = x,
+                    _ => m.density_kg_per_m3 = x,
+                }
+            }
+            scene.material = MaterialChoice::Inline(Box::new(m));
+        }
         scene.grain_scale = self.real(vr::GRAIN_SCALE);
         scene.block_width_m = self.real(vr::BLOCK_WIDTH);
         scene.block_height_m = self.real(vr::BLOCK_HEIGHT);
@@ -513,4 +535,46 @@ fn check_range(v: &Variable, value: &Value) -> CallResult {
         _ => {}
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn micro_property_parameters_replace_the_named_material_s() {
+        let mut instance = Instance::new("t".into(), None);
+        let plain = instance.scene();
+        assert!(matches!(plain.material, MaterialChoice::Named(_)));
+        instance.set(vr::FRICTION, Value::Real(0.3)).unwrap();
+        instance
+            .set(vr::BOND_NORMAL_STRENGTH, Value::Real(20e3))
+            .unwrap();
+        let scene = instance.scene();
+        let MaterialChoice::Inline(m) = &scene.material else {
+            panic!("expected the material inline");
+        };
+        assert_eq!(m.friction, 0.3);
+        assert_eq!(m.bond_normal_strength_n_per_m, 20e3);
+        let named = plain.material_unscaled().unwrap();
+        assert_eq!(
+            m.contact_modulus_pa, named.contact_modulus_pa,
+            "the rest stays"
+        );
+        assert!(instance.set(vr::FRICTION, Value::Real(-1.0)).is_err());
+    }
+
+    #[test]
+    fn the_state_machine_refuses_calls_out_of_sequence() {
+        let mut instance = Instance::new("t".into(), None);
+        assert!(
+            instance
+                .check_state("fmi2DoStep", allowed::DO_STEP)
+                .is_err()
+        );
+        assert_eq!(instance.state, State::Error);
+        assert!(instance.set(vr::ENERGY, Value::Real(1.0)).is_err());
+        assert!(instance.get(vr::ENERGY, "Integer").is_err());
+        assert!(instance.get(999, "Real").is_err());
+    }
 }

@@ -975,3 +975,53 @@ pub extern "C" fn fmi2GetNominalsOfContinuousStates(
 ) -> fmi2Status {
     model_exchange_only(c, "fmi2GetNominalsOfContinuousStates")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn instantiate_without_callbacks_or_logger_returns_null() {
+        let guid = CString::new(guid()).unwrap();
+        let null = fmi2Instantiate(
+            c"a".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        );
+        assert!(null.is_null());
+        let no_logger = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let c = fmi2Instantiate(
+            c"a".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &no_logger,
+            0,
+            0,
+        );
+        assert!(c.is_null());
+    }
+
+    #[test]
+    fn calls_on_unknown_components_get_fmi2error() {
+        let bogus = 0x1000 as fmi2Component;
+        assert_eq!(fmi2DoStep(bogus, 0.0, 1.0, 1), fmi2Error);
+        assert_eq!(fmi2Terminate(std::ptr::null_mut()), fmi2Error);
+        fmi2FreeInstance(bogus); // refused, no crash
+        assert_eq!(
+            fmi2GetTypesPlatform(),
+            c"default".as_ptr(),
+            "a static string"
+        );
+    }
+}

@@ -97,7 +97,24 @@ pub mod vr {
     pub const PASSES: u32 = 23;
     pub const DEM_TIME: u32 = 24;
     pub const PARTICLES: u32 = 25;
+    pub const CONTACT_MODULUS: u32 = 26;
+    pub const STIFFNESS_RATIO: u32 = 27;
+    pub const BOND_NORMAL_STRENGTH: u32 = 28;
+    pub const BOND_SHEAR_STRENGTH: u32 = 29;
+    pub const FRICTION: u32 = 30;
+    pub const DENSITY: u32 = 31;
 }
+
+/// The micro-property parameters: (value reference, name in `Material`). 0 keeps the named
+/// material's value.
+pub const MICRO_PROPERTIES: [(u32, &str); 6] = [
+    (vr::CONTACT_MODULUS, "contact_modulus_pa"),
+    (vr::STIFFNESS_RATIO, "stiffness_ratio"),
+    (vr::BOND_NORMAL_STRENGTH, "bond_normal_strength_n_per_m"),
+    (vr::BOND_SHEAR_STRENGTH, "bond_shear_strength_n_per_m"),
+    (vr::FRICTION, "friction"),
+    (vr::DENSITY, "density_kg_per_m3"),
+];
 
 /// Every variable of the FMU, in value-reference order. Defaults are `Scene::default()`'s
 /// (a test checks it), except the loading-rate scale, which here maps master time to DEM time.
@@ -318,6 +335,54 @@ pub const VARIABLES: &[Variable] = &[
         },
         description: "Disks in the block",
     },
+    real(
+        "contact_modulus",
+        Parameter,
+        0.0,
+        "Pa",
+        POSITIVE,
+        "Micro property Ec (kn = Ec per metre of depth); 0: the named material's",
+    ),
+    real(
+        "stiffness_ratio",
+        Parameter,
+        0.0,
+        "1",
+        POSITIVE,
+        "Micro property kn/ks; 0: the named material's",
+    ),
+    real(
+        "bond_normal_strength",
+        Parameter,
+        0.0,
+        "N/m",
+        POSITIVE,
+        "Micro property Tn at grain scale 1 (scaled with the grains); 0: the named material's",
+    ),
+    real(
+        "bond_shear_strength",
+        Parameter,
+        0.0,
+        "N/m",
+        POSITIVE,
+        "Micro property Ts at grain scale 1 (scaled with the grains); 0: the named material's",
+    ),
+    real(
+        "friction",
+        Parameter,
+        0.0,
+        "1",
+        POSITIVE,
+        "Micro property: particle friction coefficient; 0: the named material's",
+    ),
+    real(
+        "density",
+        Parameter,
+        0.0,
+        "kg/m3",
+        POSITIVE,
+        "Particle density; 0: the named material's",
+    ),
 ];
 
 /// The log categories the FMU declares and uses.
@@ -339,6 +404,9 @@ const UNITS: &[(&str, &str)] = &[
     ("N", r#"<BaseUnit kg="1" m="1" s="-2"/>"#),
     ("J", r#"<BaseUnit kg="1" m="2" s="-2"/>"#),
     ("J/m3", r#"<BaseUnit kg="1" m="-1" s="-2"/>"#),
+    ("Pa", r#"<BaseUnit kg="1" m="-1" s="-2"/>"#),
+    ("N/m", r#"<BaseUnit kg="1" s="-2"/>"#),
+    ("kg/m3", r#"<BaseUnit kg="1" m="-3"/>"#),
     (
         "deg",
         r#"<BaseUnit rad="1" factor="0.017453292519943295"/>"#,
@@ -517,7 +585,11 @@ mod tests {
         for (vr, name) in names {
             assert_eq!(variable(vr).unwrap().name, name);
         }
-        assert_eq!(VARIABLES.len(), vr::PARTICLES as usize + 1);
+        assert_eq!(variable(vr::DENSITY).unwrap().name, "density");
+        for (vr, field) in MICRO_PROPERTIES {
+            assert!(field.starts_with(variable(vr).unwrap().name), "{field}");
+        }
+        assert_eq!(VARIABLES.len(), vr::DENSITY as usize + 1);
     }
 
     #[test]

@@ -100,15 +100,20 @@ impl Scene {
         self.lcm.validate(self.block_width_m, self.block_height_m)
     }
 
-    /// The material at the scene's grain size.
-    pub fn material(&self) -> Result<Material> {
-        let mut m = match &self.material {
-            MaterialChoice::Named(name) => Material::load(name)?,
+    /// The material as named or given, before grain scaling.
+    pub fn material_unscaled(&self) -> Result<Material> {
+        match &self.material {
+            MaterialChoice::Named(name) => Material::load(name),
             MaterialChoice::Inline(m) => {
                 m.validate()?;
-                (**m).clone()
+                Ok((**m).clone())
             }
-        };
+        }
+    }
+
+    /// The material at the scene's grain size.
+    pub fn material(&self) -> Result<Material> {
+        let mut m = self.material_unscaled()?;
         check_range("grain_scale", self.grain_scale, 0.2, 10.0, "0.2 to 10")?;
         m.radius_min_m *= self.grain_scale;
         m.radius_max_m *= self.grain_scale;

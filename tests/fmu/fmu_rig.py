@@ -193,6 +193,13 @@ def cmd_violations(fmu, spec_path):
                           unzipDirectory=unzipped, modelIdentifier="rockcut",
                           instanceName="wrong-guid")
         results["wrong GUID"] = status_of(wrong.instantiate)
+        nameless = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="rockcut",
+                             instanceName="")
+        results["empty instance name"] = status_of(nameless.instantiate)
+        from fmpy.fmi2 import FMU2Model
+        as_me = FMU2Model(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="rockcut",
+                          instanceName="model-exchange")
+        results["instantiated for Model Exchange"] = status_of(as_me.instantiate)
         results["process alive"] = "ok"
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
