@@ -10,32 +10,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{cargo, ffi_target, root};
 
-/// A target folder of its own: the outer `cargo test` holds the lock on `target/`.
-fn ffi_target() -> PathBuf {
-    root().join("target/ffi")
-}
-
+/// A command's stdout and stderr together.
 fn run(cmd: &mut Command) -> String {
-    let out = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("{cmd:?} did not start: {e}"));
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "{cmd:?} failed:\n{text}");
-    text
-}
-
-fn cargo() -> Command {
-    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    c.current_dir(root()).env("CARGO_TARGET_DIR", ffi_target());
-    c
+    let (stdout, stderr) = common::run(cmd);
+    stdout + &stderr
 }
 
 /// The install prefix and the built examples, made once per test binary.

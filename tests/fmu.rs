@@ -12,25 +12,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn ffi_target() -> PathBuf {
-    root().join("target/ffi")
-}
+mod common;
+use common::{cargo, elastic_phase_s, ffi_target, root};
 
 fn run(cmd: &mut Command) -> String {
-    let out = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("{cmd:?} did not start: {e}"));
-    assert!(
-        out.status.success(),
-        "{cmd:?} failed:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    common::run(cmd).0
 }
 
 /// The FMU, packaged once per test binary in its own target folder.
@@ -38,13 +24,9 @@ fn fmu() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
         let out = ffi_target().join("rockcut.fmu");
-        run(
-            Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-                .current_dir(root())
-                .env("CARGO_TARGET_DIR", ffi_target())
-                .args(["run", "--quiet", "--package", "xtask", "--", "fmu", "--out"])
-                .arg(&out),
-        );
+        run(cargo()
+            .args(["run", "--quiet", "--package", "xtask", "--", "fmu", "--out"])
+            .arg(&out));
         out
     })
 }
@@ -209,16 +191,7 @@ fn fmu_work_is_within_the_derived_tolerance_of_the_cli_s_and_the_tolerance_shrin
     let x = 0.03;
     let pass = scene.lcm.pass();
     // The elastic phase: before the first break under the cutter on the exact profile.
-    let mut probe = rig_of(&scene);
-    probe.set_lateral_position(x).unwrap();
-    let under_cutter =
-        |b: &rockcut::contact::BondBreak| (b.position.x - x).abs() < 0.02 && b.position.y > -0.01;
-    while !probe.simulation().breaks.iter().any(under_cutter) {
-        probe
-            .advance_along(pass.duration_s() / 2000.0, &|t| pass.depth_at(t))
-            .unwrap();
-    }
-    let t_dem = 0.8 * probe.outputs().time_s;
+    let t_dem = elastic_phase_s(rig_of(&scene), &pass, x);
     let mut exact = rig_of(&scene);
     exact.set_lateral_position(x).unwrap();
     exact.advance_along(t_dem, &|t| pass.depth_at(t)).unwrap();

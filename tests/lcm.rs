@@ -4,16 +4,10 @@
 use rockcut::scene::lcm::{LcmParams, LcmResult, run_lcm};
 
 mod common;
-use common::{coarse_basalt, coarse_block};
+use common::{coarse_basalt, coarse_block, coarse_lcm};
 
 fn params(threads: usize) -> LcmParams {
-    let mut p = LcmParams {
-        spacing_m: 0.03,
-        rate_scale: 200.0,
-        ..LcmParams::default()
-    };
-    p.sim.threads = threads;
-    p
+    coarse_lcm(threads)
 }
 
 fn run(threads: usize) -> LcmResult {

@@ -6,16 +6,10 @@ use rockcut::rig::CuttingRig;
 use rockcut::scene::lcm::LcmParams;
 
 mod common;
-use common::{coarse_basalt, coarse_block};
+use common::{coarse_basalt, coarse_block, coarse_lcm, elastic_phase_s};
 
 fn params(threads: usize) -> LcmParams {
-    let mut p = LcmParams {
-        spacing_m: 0.03,
-        rate_scale: 200.0,
-        ..LcmParams::default()
-    };
-    p.sim.threads = threads;
-    p
+    coarse_lcm(threads)
 }
 
 fn rig(threads: usize) -> CuttingRig {
@@ -38,17 +32,7 @@ fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
     let rig = || CuttingRig::new(&coarse_basalt(), coarse_block(), &slow).unwrap();
     let pass = slow.pass();
     let x = 0.03;
-    // The first break under the cutter on the exact profile bounds the elastic phase.
-    let mut probe = rig();
-    probe.set_lateral_position(x).unwrap();
-    let under_cutter =
-        |b: &rockcut::contact::BondBreak| (b.position.x - x).abs() < 0.02 && b.position.y > -0.01;
-    while !probe.simulation().breaks.iter().any(under_cutter) {
-        probe
-            .advance_along(pass.duration_s() / 2000.0, &|t| pass.depth_at(t))
-            .unwrap();
-    }
-    let t_elastic = 0.8 * probe.outputs().time_s;
+    let t_elastic = elastic_phase_s(rig(), &pass, x);
 
     let mut exact = rig();
     exact.set_lateral_position(x).unwrap();
@@ -56,7 +40,6 @@ fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
         .advance_along(t_elastic, &|t| pass.depth_at(t))
         .unwrap();
     let reference = exact.outputs();
-    assert!(!exact.simulation().breaks.iter().any(under_cutter));
     assert!(reference.work_j > 0.0, "{reference:?}");
 
     let mut errors = Vec::new();

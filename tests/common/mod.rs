@@ -41,3 +41,71 @@ pub fn coarse_block() -> &'static rockcut::specimen::Specimen {
         Specimen::generate(&coarse_basalt(), &GenerationParams::new(shape, 3)).unwrap()
     })
 }
+
+/// The LCM settings the coarse-block tests cut with: s = 30 mm, 200× the real disc's rate.
+#[allow(dead_code)]
+pub fn coarse_lcm(threads: usize) -> rockcut::scene::lcm::LcmParams {
+    let mut p = rockcut::scene::lcm::LcmParams {
+        spacing_m: 0.03,
+        rate_scale: 200.0,
+        ..Default::default()
+    };
+    p.sim.threads = threads;
+    p
+}
+
+/// The end of the elastic phase of a pass at `x`: 0.8 × the time of the first bond break under
+/// the cutter (the block also sheds a few bonds along its fixed walls as it settles; those are
+/// far away), driving `probe` along `pass`'s exact profile.
+#[allow(dead_code)]
+pub fn elastic_phase_s(
+    mut probe: rockcut::rig::CuttingRig,
+    pass: &rockcut::scene::cutter::Pass,
+    x: f64,
+) -> f64 {
+    probe.set_lateral_position(x).unwrap();
+    let under_cutter =
+        |b: &rockcut::contact::BondBreak| (b.position.x - x).abs() < 0.02 && b.position.y > -0.01;
+    while !probe.simulation().breaks.iter().any(under_cutter) {
+        probe
+            .advance_along(pass.duration_s() / 2000.0, &|t| pass.depth_at(t))
+            .unwrap();
+    }
+    0.8 * probe.outputs().time_s
+}
+
+/// The repository root.
+#[allow(dead_code)]
+pub fn root() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A target folder of its own for builds made by tests: the outer `cargo test` holds the lock
+/// on `target/`.
+#[allow(dead_code)]
+pub fn ffi_target() -> std::path::PathBuf {
+    root().join("target/ffi")
+}
+
+/// Runs a command that must succeed; its stdout (and stderr) text.
+#[allow(dead_code)]
+pub fn run(cmd: &mut std::process::Command) -> (String, String) {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{cmd:?} did not start: {e}"));
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert!(out.status.success(), "{cmd:?} failed:\n{stdout}{stderr}");
+    (stdout, stderr)
+}
+
+/// `cargo` building into `ffi_target()`.
+#[allow(dead_code)]
+pub fn cargo() -> std::process::Command {
+    let mut c =
+        std::process::Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root()).env("CARGO_TARGET_DIR", ffi_target());
+    c
+}
