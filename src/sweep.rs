@@ -102,7 +102,7 @@ pub fn optimum(cases: &[LcmResult]) -> Option<Optimum> {
 }
 
 /// The optimum of (s/p, specific energy) points; `None` energies (no main chip) are skipped.
-fn optimum_of(points: &[(Real, Option<Real>)]) -> Option<Optimum> {
+pub fn optimum_of(points: &[(Real, Option<Real>)]) -> Option<Optimum> {
     let mut chipped: Vec<(Real, Real)> = points
         .iter()
         .filter_map(|&(x, e)| e.map(|e| (x, e)))

@@ -62,19 +62,27 @@ fn fmu_rig(args: &[&str]) -> Value {
 
 /// The coarse block of the scene tests (about 750 disks, 8 × 3.5 cm), as FMU parameters.
 fn coarse_parameters(rate_scale: f64) -> Value {
+    seeded_parameters(rate_scale, 3)
+}
+
+fn seeded_parameters(rate_scale: f64, seed: u64) -> Value {
     json!({
-        "grain_scale": 2.5, "block_width": 0.08, "block_height": 0.035, "seed": 3,
+        "grain_scale": 2.5, "block_width": 0.08, "block_height": 0.035, "seed": seed,
         "design_penetration": 0.004, "rate_scale": rate_scale,
     })
 }
 
 /// The scene the FMU builds from `coarse_parameters`.
 fn coarse_scene(rate_scale: f64) -> Scene {
+    seeded_scene(rate_scale, 3)
+}
+
+fn seeded_scene(rate_scale: f64, seed: u64) -> Scene {
     let mut scene = Scene {
         grain_scale: 2.5,
         block_width_m: 0.08,
         block_height_m: 0.035,
-        seed: 3,
+        seed,
         ..Scene::default()
     };
     scene.lcm.penetration_m = 0.004;
@@ -137,7 +145,7 @@ fn the_lcm_rig_through_fmpy_gives_the_rust_api_s_numbers_to_the_last_bit() {
             &steps,
         );
         let answer = fmu_rig(&["rig", fmu().to_str().unwrap(), spec.to_str().unwrap()]);
-        let trace = answer["trace"].as_array().unwrap();
+        let trace = answer["traces"][0].as_array().unwrap();
 
         let mut rig = rig_of(&scene);
         rig.set_lateral_position(steps[0][0]).unwrap();
@@ -214,7 +222,7 @@ fn fmu_work_is_within_the_derived_tolerance_of_the_cli_s_and_the_tolerance_shrin
         let steps: Vec<[f64; 2]> = (1..=n).map(|k| [x, real.depth_at(k as f64 * h)]).collect();
         let spec = write_spec(&format!("elastic-{n}"), coarse_parameters(rate), h, &steps);
         let answer = fmu_rig(&["rig", fmu().to_str().unwrap(), spec.to_str().unwrap()]);
-        let trace = answer["trace"].as_array().unwrap();
+        let trace = answer["traces"][0].as_array().unwrap();
         let f_max = trace
             .iter()
             .map(|o| o["normal_force"].as_f64().unwrap())
@@ -235,6 +243,69 @@ fn fmu_work_is_within_the_derived_tolerance_of_the_cli_s_and_the_tolerance_shrin
         rows[2].1 < rows[0].1 / 10.0,
         "the tolerance shrinks with h: {rows:?}"
     );
+}
+
+/// The spacing sweep through the FMU and through the CLI's code (`run_lcm`): four spacings on
+/// four seeds of the coarse block, 40 communication steps per pass. A single seed's specific
+/// energy scatters by ~20 % with the input sampling (the cut is chaotic, `docs/fmu.md`), so the
+/// optimum is taken from the mean over the seeds of the cases that formed a main chip.
+#[test]
+fn the_optimum_s_over_p_through_the_fmu_is_the_cli_s_for_the_mean_over_seeds() {
+    use rockcut::scene::lcm::run_lcm;
+    use rockcut::sweep::optimum_of;
+    let rate = 50.0;
+    let spacings = [0.015, 0.025, 0.035, 0.045];
+    let seeds = [3u64, 4, 5, 6];
+    let mut specs = Vec::new();
+    let mut cli = vec![Vec::new(); spacings.len()];
+    for seed in seeds {
+        let scene = seeded_scene(rate, seed);
+        let material = scene.material().unwrap();
+        let block = scene.block(&material).unwrap();
+        for (i, &s) in spacings.iter().enumerate() {
+            let lcm = rockcut::scene::lcm::LcmParams {
+                spacing_m: s,
+                ..scene.lcm.clone()
+            };
+            let (x1, _) = lcm.pass_positions(scene.block_width_m);
+            let (h, steps) = two_pass_inputs(&scene, x1, s, 40);
+            specs.push(write_spec(
+                &format!("sweep-{seed}-{s}"),
+                seeded_parameters(rate, seed),
+                h,
+                &steps,
+            ));
+            let r = run_lcm(&material, &block, &lcm, &mut |_| {}).unwrap().0;
+            cli[i].extend(r.specific_energy_j_per_m3);
+        }
+    }
+    let mut args = vec!["rig", fmu().to_str().unwrap()];
+    args.extend(specs.iter().map(|p| p.to_str().unwrap()));
+    let answer = fmu_rig(&args);
+    let mut through_fmu = vec![Vec::new(); spacings.len()];
+    for (k, trace) in answer["traces"].as_array().unwrap().iter().enumerate() {
+        let last = trace.as_array().unwrap().last().unwrap();
+        if last["main_chip_area"].as_f64().unwrap() > 0.0 {
+            through_fmu[k % spacings.len()].push(last["specific_energy"].as_f64().unwrap());
+        }
+    }
+    let mean_points = |energies: &[Vec<f64>]| -> Vec<(f64, Option<f64>)> {
+        spacings
+            .iter()
+            .zip(energies)
+            .map(|(s, e)| {
+                let mean = (!e.is_empty()).then(|| e.iter().sum::<f64>() / e.len() as f64);
+                (s / 0.004, mean)
+            })
+            .collect()
+    };
+    let (cli_points, fmu_points) = (mean_points(&cli), mean_points(&through_fmu));
+    println!("CLI {cli_points:?}\nFMU {fmu_points:?}");
+    let (a, b) = (
+        optimum_of(&cli_points).unwrap(),
+        optimum_of(&fmu_points).unwrap(),
+    );
+    assert_eq!(a.best_s_over_p, b.best_s_over_p, "CLI {a:?}, FMU {b:?}");
 }
 
 #[test]

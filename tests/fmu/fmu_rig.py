@@ -3,8 +3,8 @@
 Each subcommand prints one JSON document on stdout (floats as repr, so exact):
 
   validate FMU                      fmpy's validate_fmu problems
-  rig FMU SPEC.json                 drive the inputs in SPEC (parameters, step h, [x, p] per
-                                    step); the outputs after every step
+  rig FMU SPEC.json...              drive the inputs of each SPEC (parameters, step h, [x, p]
+                                    per step), one instance each; the outputs after every step
   violations FMU SPEC.json          calling-sequence and value errors: what each call returned
   rollback FMU SPEC.json STATE      get state, step, set state, step again; the state is
                                     serialized to STATE
@@ -89,19 +89,22 @@ def cmd_validate(fmu):
     return {"problems": validate_fmu(fmu)}
 
 
-def cmd_rig(fmu, spec_path):
-    spec = load_spec(spec_path)
+def cmd_rig(fmu, *spec_paths):
     unzipped = extract(fmu)
+    traces = []
     try:
-        rig = Rig(fmu, unzipped, spec)
-        trace = []
-        for x, p in spec["steps"]:
-            rig.step(spec["h"], x, p)
-            trace.append(rig.outputs())
-        rig.free()
+        for k, spec_path in enumerate(spec_paths):
+            spec = load_spec(spec_path)
+            rig = Rig(fmu, unzipped, spec, name="rig%d" % k)
+            trace = []
+            for x, p in spec["steps"]:
+                rig.step(spec["h"], x, p)
+                trace.append(rig.outputs())
+            rig.free()
+            traces.append(trace)
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
-    return {"trace": trace}
+    return {"traces": traces}
 
 
 def status_of(call):
