@@ -121,14 +121,14 @@ fn normalised(pairs: Vec<(String, String)>) -> Vec<(String, String)> {
 }
 
 #[test]
-fn the_committed_header_matches_the_code() {
+fn the_committed_header_and_model_description_match_the_code() {
     run(cargo().args([
         "run",
         "--quiet",
         "--package",
         "xtask",
         "--",
-        "header",
+        "generate",
         "--check",
     ]));
 }
