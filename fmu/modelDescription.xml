@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{b30d61fc-f333-13cf-3597-bfe5e5ef8e1c}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{40e03694-6856-e69e-493d-eeea184f83a9}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -12,6 +12,7 @@
     <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="deg"><BaseUnit rad="1" factor="0.017453292519943295"/></Unit>
     <Unit name="1"><BaseUnit/></Unit>
   </UnitDefinitions>
@@ -150,6 +151,18 @@
     <ScalarVariable name="density" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Particle density; 0: the named material's">
       <Real unit="kg/m3" min="0.0" start="0.0"/>
     </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="cutter_radius" valueReference="32" causality="parameter" variability="fixed" initial="exact" description="Disc radius Rc of the paper's Eq. 5-6 profile (gives pass_duration; the master sends the penetration)">
+      <Real unit="m" min="0.001" max="10.0" start="0.0635"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="translational_speed" valueReference="33" causality="parameter" variability="fixed" initial="exact" description="Translational speed of the disc in Eq. 5-6 (gives pass_duration)">
+      <Real unit="m/s" min="1e-6" max="100.0" start="0.254"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="pass_duration" valueReference="34" causality="output" variability="continuous" initial="exact" description="Master time one Eq. 5-6 pass of the disc takes at design_penetration (in to full depth and out)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -165,6 +178,7 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="35"/>
     </Outputs>
   </ModelStructure>
 </fmiModelDescription>

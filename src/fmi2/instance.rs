@@ -301,6 +301,10 @@ impl Instance {
         scene.lcm.sim.damping = self.real(vr::DAMPING);
         scene.lcm.tool_friction = self.real(vr::TOOL_FRICTION);
         scene.lcm.sim.threads = self.integer(vr::THREADS) as usize;
+        scene.lcm.profile = crate::scene::cutter::Profile::Disc {
+            cutter_radius_m: self.real(vr::CUTTER_RADIUS),
+            translational_speed_m_per_s: self.real(vr::TRANSLATIONAL_SPEED),
+        };
         // The planned spacing is the FMU master's business; keep the default plan valid for
         // whatever block and tip the parameters give.
         scene.lcm.spacing_m = scene.lcm.tip_width_m;
@@ -347,6 +351,11 @@ impl Instance {
             (vr::SPECIFIC_ENERGY, o.specific_energy_j_per_m3),
             (vr::KINETIC_ENERGY, o.kinetic_energy_j),
             (vr::DEM_TIME, rig.simulation().time_s()),
+            // In master time: the rig's profile runs rate_scale times faster.
+            (
+                vr::PASS_DURATION,
+                rig.pass_profile().duration_s() * self.real(vr::RATE_SCALE),
+            ),
         ];
         for (vr, x) in reals {
             self.values[vr as usize] = Value::Real(x);

@@ -103,6 +103,9 @@ pub mod vr {
     pub const BOND_SHEAR_STRENGTH: u32 = 29;
     pub const FRICTION: u32 = 30;
     pub const DENSITY: u32 = 31;
+    pub const CUTTER_RADIUS: u32 = 32;
+    pub const TRANSLATIONAL_SPEED: u32 = 33;
+    pub const PASS_DURATION: u32 = 34;
 }
 
 /// The micro-property parameters: (value reference, name in `Material`). 0 keeps the named
@@ -383,6 +386,30 @@ pub const VARIABLES: &[Variable] = &[
         POSITIVE,
         "Particle density; 0: the named material's",
     ),
+    real(
+        "cutter_radius",
+        Parameter,
+        0.0635,
+        "m",
+        (Some(1e-3), Some(10.0)),
+        "Disc radius Rc of the paper's Eq. 5-6 profile (gives pass_duration; the master sends the penetration)",
+    ),
+    real(
+        "translational_speed",
+        Parameter,
+        0.254,
+        "m/s",
+        (Some(1e-6), Some(100.0)),
+        "Translational speed of the disc in Eq. 5-6 (gives pass_duration)",
+    ),
+    real(
+        "pass_duration",
+        Output,
+        0.0,
+        "s",
+        NONE,
+        "Master time one Eq. 5-6 pass of the disc takes at design_penetration (in to full depth and out)",
+    ),
 ];
 
 /// The log categories the FMU declares and uses.
@@ -407,6 +434,7 @@ const UNITS: &[(&str, &str)] = &[
     ("Pa", r#"<BaseUnit kg="1" m="-1" s="-2"/>"#),
     ("N/m", r#"<BaseUnit kg="1" s="-2"/>"#),
     ("kg/m3", r#"<BaseUnit kg="1" m="-3"/>"#),
+    ("m/s", r#"<BaseUnit m="1" s="-1"/>"#),
     (
         "deg",
         r#"<BaseUnit rad="1" factor="0.017453292519943295"/>"#,
@@ -589,7 +617,8 @@ mod tests {
         for (vr, field) in MICRO_PROPERTIES {
             assert!(field.starts_with(variable(vr).unwrap().name), "{field}");
         }
-        assert_eq!(VARIABLES.len(), vr::DENSITY as usize + 1);
+        assert_eq!(variable(vr::PASS_DURATION).unwrap().name, "pass_duration");
+        assert_eq!(VARIABLES.len(), vr::PASS_DURATION as usize + 1);
     }
 
     #[test]
@@ -604,6 +633,18 @@ mod tests {
         assert_eq!(start_real(vr::RATE_SCALE), s.lcm.rate_scale);
         assert_eq!(start_real(vr::DAMPING), s.lcm.sim.damping);
         assert_eq!(start_real(vr::TOOL_FRICTION), s.lcm.tool_friction);
+        let crate::scene::cutter::Profile::Disc {
+            cutter_radius_m,
+            translational_speed_m_per_s,
+        } = s.lcm.profile
+        else {
+            panic!("the default profile is the disc's");
+        };
+        assert_eq!(start_real(vr::CUTTER_RADIUS), cutter_radius_m);
+        assert_eq!(
+            start_real(vr::TRANSLATIONAL_SPEED),
+            translational_speed_m_per_s
+        );
         let [x1, _] = s.lcm.pass_positions(s.block_width_m).into();
         assert_eq!(start_real(vr::LATERAL_POSITION), x1);
     }
