@@ -356,6 +356,26 @@ fn a_rolled_back_or_deserialized_state_repeats_the_steps_bit_identically() {
 }
 
 #[test]
+fn two_instances_stepped_from_two_threads_at_once_give_what_they_give_alone() {
+    let scene = coarse_scene(50.0);
+    let (h, steps) = two_pass_inputs(&scene, 0.025, 0.02, 20);
+    let a = write_spec("concurrent-a", coarse_parameters(50.0), h, &steps);
+    let mut two_threads = coarse_parameters(50.0);
+    two_threads["threads"] = json!(2);
+    let (h, steps) = two_pass_inputs(&scene, 0.025, 0.03, 20);
+    let b = write_spec("concurrent-b", two_threads, h, &steps);
+    let answer = fmu_rig(&[
+        "concurrent",
+        fmu().to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(answer["together"], answer["alone"]);
+    assert!(answer["alone"][0]["broken_bonds"].as_u64().unwrap() > 0);
+    assert_ne!(answer["alone"][0], answer["alone"][1], "two different cuts");
+}
+
+#[test]
 fn two_hundred_load_instantiate_free_cycles_leave_the_thread_count_where_it_was() {
     let answer = fmu_rig(&["cycles", fmu().to_str().unwrap(), "200"]);
     assert_eq!(answer["before"], answer["after"], "{answer}");

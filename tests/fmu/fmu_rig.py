@@ -9,6 +9,7 @@ Each subcommand prints one JSON document on stdout (floats as repr, so exact):
   rollback FMU SPEC.json STATE      get state, step, set state, step again; the state is
                                     serialized to STATE
   resume FMU SPEC.json STATE        a fresh process: deserialize STATE, repeat the same steps
+  concurrent FMU SPEC_A SPEC_B      two instances stepped at once from two threads, and alone
   cycles FMU N                      N load/instantiate/free cycles; threads before and after
   simulate FMU REFERENCE.csv        simulate_fmu with an input signal, compared with the
                                     reference by validate_result (share of samples outside its
@@ -259,6 +260,36 @@ def cmd_resume(fmu, spec_path, state_path):
     return {"resumed": resumed}
 
 
+def cmd_concurrent(fmu, spec_a, spec_b):
+    """Two instances stepped at the same time from two threads (ctypes releases the GIL in
+    every FMI call), then the same two one after the other."""
+    import threading
+    unzipped = extract(fmu)
+    try:
+        specs = [load_spec(spec_a), load_spec(spec_b)]
+
+        def drive(k, spec, out):
+            rig = Rig(fmu, unzipped, spec, name="thread%d" % k)
+            for x, p in spec["steps"]:
+                rig.step(spec["h"], x, p)
+            out[k] = rig.outputs()
+            rig.free()
+
+        together = [None, None]
+        workers = [threading.Thread(target=drive, args=(k, spec, together))
+                   for k, spec in enumerate(specs)]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        alone = [None, None]
+        for k, spec in enumerate(specs):
+            drive(k, spec, alone)
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    return {"together": together, "alone": alone}
+
+
 def threads():
     return len(os.listdir("/proc/self/task"))
 
@@ -329,6 +360,8 @@ def main(argv):
         out = cmd_rollback(*args)
     elif command == "resume":
         out = cmd_resume(*args)
+    elif command == "concurrent":
+        out = cmd_concurrent(*args)
     elif command == "cycles":
         out = cmd_cycles(*args)
     elif command == "simulate":
