@@ -89,6 +89,67 @@ pub fn run_sweep(
     })
 }
 
+/// One spacing's specific energy averaged over several seeds' blocks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeedMean {
+    pub s_over_p: Real,
+    /// Mean over the seeds whose case formed a main chip; `None` if none did.
+    pub mean_specific_energy_j_per_m3: Option<Real>,
+    /// How many seeds formed a main chip, of how many run.
+    pub chipped: usize,
+    pub seeds: usize,
+}
+
+/// The mean specific energy per spacing over sweeps of the same spacings on different seeds.
+/// One specimen's specific energy scatters by ~20 % (a cut is chaotic, `docs/fmu.md`), so an
+/// optimum means something only over several.
+pub fn mean_over_seeds(sweeps: &[SweepResult]) -> Vec<SeedMean> {
+    let per_seed: Vec<Vec<(Real, Option<Real>)>> = sweeps
+        .iter()
+        .map(|s| {
+            s.cases
+                .iter()
+                .map(|c| {
+                    let chipped = c.chipping == Chipping::MainChip;
+                    (c.s_over_p, c.specific_energy_j_per_m3.filter(|_| chipped))
+                })
+                .collect()
+        })
+        .collect();
+    mean_of_points(&per_seed)
+}
+
+/// The mean of each spacing's specific energies over the seeds (`None`: no main chip).
+fn mean_of_points(per_seed: &[Vec<(Real, Option<Real>)>]) -> Vec<SeedMean> {
+    let Some(first) = per_seed.first() else {
+        return Vec::new();
+    };
+    (0..first.len())
+        .map(|k| {
+            let energies: Vec<Real> = per_seed
+                .iter()
+                .filter_map(|points| points.get(k).and_then(|p| p.1))
+                .collect();
+            SeedMean {
+                s_over_p: first[k].0,
+                mean_specific_energy_j_per_m3: (!energies.is_empty())
+                    .then(|| energies.iter().sum::<Real>() / energies.len() as Real),
+                chipped: energies.len(),
+                seeds: per_seed.len(),
+            }
+        })
+        .collect()
+}
+
+/// The optimum of seed means.
+pub fn optimum_of_means(means: &[SeedMean]) -> Option<Optimum> {
+    let points: Vec<(Real, Option<Real>)> = means
+        .iter()
+        .map(|m| (m.s_over_p, m.mean_specific_energy_j_per_m3))
+        .collect();
+    optimum_of(&points)
+}
+
 /// The lowest specific energy among the cases with a main chip, refined by a local parabola.
 pub fn optimum(cases: &[LcmResult]) -> Option<Optimum> {
     let points: Vec<(Real, Option<Real>)> = cases
@@ -167,6 +228,22 @@ mod tests {
         let edge = optimum_of(&[(7.5, Some(1.0)), (10.0, Some(2.0)), (12.5, None)]).unwrap();
         assert_eq!((edge.method.as_str(), edge.s_over_p), ("best case", 7.5));
         assert!(optimum_of(&[(7.5, None), (10.0, None)]).is_none());
+    }
+
+    #[test]
+    fn seed_means_average_the_chipped_cases_only() {
+        let per_seed = vec![
+            vec![(7.5, Some(3.0e7)), (10.0, Some(2.0e7)), (12.5, None)],
+            vec![(7.5, None), (10.0, Some(1.0e7)), (12.5, None)],
+        ];
+        let means = mean_of_points(&per_seed);
+        assert_eq!(means[0].mean_specific_energy_j_per_m3, Some(3.0e7));
+        assert_eq!((means[0].chipped, means[0].seeds), (1, 2));
+        assert_eq!(means[1].mean_specific_energy_j_per_m3, Some(1.5e7));
+        assert_eq!(means[2].mean_specific_energy_j_per_m3, None);
+        let o = optimum_of_means(&means).unwrap();
+        assert_eq!(o.best_s_over_p, 10.0);
+        assert!(mean_of_points(&[]).is_empty());
     }
 
     #[test]

@@ -147,6 +147,10 @@ impl LcmArgs {
 
     /// The block specimen, generated or read from the cache.
     fn block(&self, material: &Material) -> Result<Specimen, Error> {
+        self.block_of_seed(material, self.run.seed)
+    }
+
+    fn block_of_seed(&self, material: &Material, seed: u64) -> Result<Specimen, Error> {
         let params = GenerationParams {
             threads: self.threads(),
             ..GenerationParams::new(
@@ -154,7 +158,7 @@ impl LcmArgs {
                     width_m: self.block_width_mm * 1e-3,
                     height_m: self.block_height_mm * 1e-3,
                 },
-                self.run.seed,
+                seed,
             )
         };
         with_spinner("generating the block", || {
@@ -182,6 +186,10 @@ struct SweepArgs {
     /// Spacings to run (mm), comma-separated. Default: the paper's Table 2 for p = 4 mm.
     #[arg(long, value_delimiter = ',', default_value = "30,40,50,63.5")]
     spacings_mm: Vec<f64>,
+    /// Run the sweep on the blocks of several seeds (comma-separated; overrides --seed) and
+    /// take the optimum of the mean specific energy per spacing (`seeds.json`).
+    #[arg(long, value_delimiter = ',')]
+    seeds: Vec<u64>,
     /// Output folder.
     #[arg(long, default_value = "results/sweep")]
     out: PathBuf,
@@ -593,7 +601,67 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
+fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
+    let material = args.lcm.material()?;
+    let base = args
+        .lcm
+        .params(args.spacings_mm.first().copied().unwrap_or(40.0) * 1e-3);
+    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let started = Instant::now();
+    let mut sweeps = Vec::new();
+    for &seed in &args.seeds {
+        let block = args.lcm.block_of_seed(&material, seed)?;
+        let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
+            run_sweep(
+                &material,
+                &block,
+                &base,
+                &spacings,
+                args.lcm.threads(),
+                &|_| {},
+            )
+        })?;
+        println!("seed {seed} ({} disks):", block.len());
+        for r in &sweep.cases {
+            print_cut(r);
+        }
+        sweeps.push(sweep);
+    }
+    let means = rockcut::sweep::mean_over_seeds(&sweeps);
+    println!("mean over {} seeds:", args.seeds.len());
+    for m in &means {
+        println!(
+            "  s/p {:5.2}: {} ({} of {} seeds formed a main chip)",
+            m.s_over_p,
+            m.mean_specific_energy_j_per_m3
+                .map_or("no main chip".into(), |e| format!("{e:.3e} J/m³")),
+            m.chipped,
+            m.seeds
+        );
+    }
+    let optimum = rockcut::sweep::optimum_of_means(&means);
+    match &optimum {
+        Some(o) => println!("optimum s/p of the means {:.2} ({})", o.s_over_p, o.method),
+        None => println!("no case formed a main chip: no optimum"),
+    }
+    let summary = serde_json::json!({
+        "seeds": args.seeds,
+        "mean": means,
+        "optimum": optimum,
+        "per_seed": sweeps.iter().map(|s| s.cases.iter().map(cut_summary).collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+    });
+    write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
+    print_written(&args.out, started);
+    Ok(())
+}
+
 fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
+    if !args.seeds.is_empty() {
+        return run_seeded_sweeps(args);
+    }
     let material = args.lcm.material()?;
     let base = args
         .lcm
