@@ -262,29 +262,36 @@ def cmd_resume(fmu, spec_path, state_path):
 
 def cmd_concurrent(fmu, spec_a, spec_b):
     """Two instances stepped at the same time from two threads (ctypes releases the GIL in
-    every FMI call), then the same two one after the other."""
+    every FMI call), then the same two one after the other. The instances are made in the
+    main thread: fmpy's model-description reader (lxml's schema parser) is not thread-safe."""
     import threading
     unzipped = extract(fmu)
     try:
         specs = [load_spec(spec_a), load_spec(spec_b)]
 
-        def drive(k, spec, out):
-            rig = Rig(fmu, unzipped, spec, name="thread%d" % k)
+        def step_all(rig, spec, out, k):
             for x, p in spec["steps"]:
                 rig.step(spec["h"], x, p)
             out[k] = rig.outputs()
-            rig.free()
 
-        together = [None, None]
-        workers = [threading.Thread(target=drive, args=(k, spec, together))
-                   for k, spec in enumerate(specs)]
-        for w in workers:
-            w.start()
-        for w in workers:
-            w.join()
-        alone = [None, None]
-        for k, spec in enumerate(specs):
-            drive(k, spec, alone)
+        def run(concurrently):
+            rigs = [Rig(fmu, unzipped, spec, name="thread%d" % k) for k, spec in enumerate(specs)]
+            out = [None, None]
+            if concurrently:
+                workers = [threading.Thread(target=step_all, args=(rig, spec, out, k))
+                           for k, (rig, spec) in enumerate(zip(rigs, specs))]
+                for w in workers:
+                    w.start()
+                for w in workers:
+                    w.join()
+            else:
+                for k, (rig, spec) in enumerate(zip(rigs, specs)):
+                    step_all(rig, spec, out, k)
+            for rig in rigs:
+                rig.free()
+            return out
+
+        together, alone = run(True), run(False)
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
     return {"together": together, "alone": alone}
