@@ -3,6 +3,7 @@
 //! work and chips back. `run_lcm` drives it along the disc profile; the C ABI and the FMU wrap
 //! exactly this object, so every front end measures the same way.
 
+use crate::blob;
 use crate::chips::{Debris, damaged_particles, find_debris};
 use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
@@ -16,8 +17,11 @@ use crate::specimen::{Shape, Specimen};
 use crate::wall::Wall;
 use serde::{Deserialize, Serialize};
 
-const STATE_MAGIC: &[u8; 8] = b"RCUTRIG\0";
-const STATE_VERSION: u32 = 2;
+const STATE: blob::Kind = blob::Kind {
+    magic: b"RCUTRIG\0",
+    version: 2,
+    what: "cutting rig state",
+};
 
 /// The cutter's section and contact properties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -435,10 +439,7 @@ impl CuttingRig {
 
     /// The whole rig as a versioned, pointer-free byte blob.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = STATE_MAGIC.to_vec();
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        out.extend(bincode::serialize(self).expect("the rig state always serializes"));
-        out
+        STATE.encode(self)
     }
 
     /// Restores a rig from [`CuttingRig::to_bytes`] with a pool of `threads` (results do not
@@ -448,17 +449,7 @@ impl CuttingRig {
             what: "cutting rig state".into(),
             detail: detail.to_string(),
         };
-        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
-            return Err(bad("not a rockcut rig state (bad magic bytes)"));
-        }
-        let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-        if version != STATE_VERSION {
-            return Err(bad(&format!(
-                "state format version {version}, this build reads version {STATE_VERSION}"
-            )));
-        }
-        let mut rig: CuttingRig =
-            bincode::deserialize(&bytes[12..]).map_err(|e| bad(&e.to_string()))?;
+        let mut rig: CuttingRig = STATE.decode(bytes)?;
         rig.sim.after_deserialize(threads)?;
         let walls = rig.sim.walls.len();
         let cutter_ok = rig

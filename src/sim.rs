@@ -13,6 +13,7 @@
 //! Every parallel reduction runs over fixed-size chunks summed in order, so results are
 //! bit-identical for any number of threads.
 
+use crate::blob;
 use crate::contact::{
     BondBreak, BondState, Contact, ContactLaw, ContactOutcome, pair_kinematics, update_contact,
 };
@@ -32,8 +33,11 @@ use std::sync::Arc;
 const CHUNK: usize = 1024;
 
 /// Bytes that open a serialized simulation, and the format version after them.
-const STATE_MAGIC: &[u8; 8] = b"RCUTSIM\0";
-const STATE_VERSION: u32 = 1;
+const STATE: blob::Kind = blob::Kind {
+    magic: b"RCUTSIM\0",
+    version: 1,
+    what: "simulation state",
+};
 
 /// Numerical settings of a simulation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -899,30 +903,13 @@ impl Simulation {
 
     /// The whole state as a versioned, pointer-free byte blob.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = STATE_MAGIC.to_vec();
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        out.extend(bincode::serialize(self).expect("the simulation state always serializes"));
-        out
+        STATE.encode(self)
     }
 
     /// Restores a simulation from [`Simulation::to_bytes`]; `threads` sets the new pool size
     /// (results do not depend on it).
     pub fn from_bytes(bytes: &[u8], threads: usize) -> Result<Simulation> {
-        let bad = |detail: &str| Error::Parse {
-            what: "simulation state".into(),
-            detail: detail.to_string(),
-        };
-        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
-            return Err(bad("not a rockcut simulation state (bad magic bytes)"));
-        }
-        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-        if version != STATE_VERSION {
-            return Err(bad(&format!(
-                "state format version {version}, this build reads version {STATE_VERSION}"
-            )));
-        }
-        let mut sim: Simulation =
-            bincode::deserialize(&bytes[12..]).map_err(|e| bad(&e.to_string()))?;
+        let mut sim: Simulation = STATE.decode(bytes)?;
         sim.after_deserialize(threads)?;
         Ok(sim)
     }

@@ -130,30 +130,20 @@ pub struct Snapshot {
     rig: Option<Vec<u8>>,
 }
 
-const SNAPSHOT_MAGIC: &[u8; 8] = b"RCUTFMU\0";
-const SNAPSHOT_VERSION: u32 = 1;
+const SNAPSHOT: crate::blob::Kind = crate::blob::Kind {
+    magic: b"RCUTFMU\0",
+    version: 1,
+    what: "FMU state",
+};
 
 impl Snapshot {
     /// A versioned, pointer-free byte blob.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = SNAPSHOT_MAGIC.to_vec();
-        out.extend_from_slice(&SNAPSHOT_VERSION.to_le_bytes());
-        out.extend(bincode::serialize(self).expect("a snapshot always serializes"));
-        out
+        SNAPSHOT.encode(self)
     }
 
     pub fn from_bytes(bytes: &[u8]) -> CallResult<Snapshot> {
-        if bytes.len() < 12 || &bytes[..8] != SNAPSHOT_MAGIC {
-            return Err(error("not a rockcut FMU state (bad magic bytes)"));
-        }
-        let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-        if version != SNAPSHOT_VERSION {
-            return Err(error(format!(
-                "FMU state format version {version}; this build reads {SNAPSHOT_VERSION}"
-            )));
-        }
-        let snapshot: Snapshot = bincode::deserialize(&bytes[12..])
-            .map_err(|e| error(format!("malformed FMU state: {e}")))?;
+        let snapshot: Snapshot = SNAPSHOT.decode(bytes).map_err(|e| error(e.to_string()))?;
         if snapshot.values.len() != VARIABLES.len() {
             return Err(error("FMU state of another variable table"));
         }
