@@ -4,10 +4,10 @@
 //! The search uses the model's near-separable scalings: E ∝ Ec at fixed kn/ks, ν rises with
 //! kn/ks, and the strengths scale with the bond strengths. Each round measures, then rescales
 //! every micro property by its target ratio; a few rounds converge because the couplings are
-//! weak. σc and σt cannot be searched independently: in this model both are set by Tn (UCS
-//! specimens fail by tensile bond breakage, so Ts above Tn does not matter) and their ratio is
-//! about 6 whatever Ts/Tn, μ, kn/ks and loading speed (docs/calibration.md). The search therefore
-//! fits σc, E and ν, keeps the start material's Ts/Tn and μ, and reports σt and K_IC.
+//! weak. σc and σt are not searched independently: in this model both are set by Tn (UCS
+//! specimens fail by tensile bond breakage, so Ts above Tn does not matter), at a ratio of
+//! about 4.4, the paper's 4.3 (docs/calibration.md). The search therefore fits σc, E and ν,
+//! keeps the start material's Ts/Tn and μ, and reports σt and K_IC.
 
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;

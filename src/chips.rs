@@ -16,6 +16,37 @@ pub struct Chip {
     pub centroid: Vec2,
 }
 
+/// Which chip is the main chip between two grooves: the largest chip whose centroid lies
+/// between the outermost passes, with at least `min_particles` particles and an area of at
+/// least `min_ridge_fraction · p · s` — a share of the ridge's cross-section between grooves
+/// of depth p at spacing s, so that a fragment spalled off a groove's rim does not count.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MainChipRule {
+    pub min_particles: usize,
+    pub min_ridge_fraction: Real,
+}
+
+impl MainChipRule {
+    /// The main chip among `chips` (largest first) for passes spanning `pass_x_m` at design
+    /// penetration `penetration_m`, if one formed.
+    pub fn find<'a>(
+        &self,
+        chips: &'a [Chip],
+        pass_x_m: impl Iterator<Item = Real> + Clone,
+        penetration_m: Real,
+    ) -> Option<&'a Chip> {
+        let lo = pass_x_m.clone().fold(Real::INFINITY, Real::min);
+        let hi = pass_x_m.fold(Real::NEG_INFINITY, Real::max);
+        let min_area = self.min_ridge_fraction * penetration_m * (hi - lo);
+        chips.iter().find(|c| {
+            c.particles.len() >= self.min_particles
+                && c.area_m2 >= min_area
+                && c.centroid.x > lo
+                && c.centroid.x < hi
+        })
+    }
+}
+
 /// Everything that came loose.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Debris {
@@ -67,6 +98,27 @@ impl DisjointSets {
         self.parent[rb as usize] = ra;
         self.size[ra as usize] += self.size[rb as usize];
     }
+}
+
+/// Whether each particle is joined by `intact_bonds` to an `anchored` one (still part of the
+/// block rather than debris).
+pub fn attached_particles(
+    n: usize,
+    intact_bonds: impl Iterator<Item = (u32, u32)>,
+    anchored: &[bool],
+) -> Vec<bool> {
+    let mut sets = DisjointSets::new(n);
+    for (i, j) in intact_bonds {
+        sets.union(i, j);
+    }
+    let mut root_anchored = vec![false; n];
+    for (k, _) in anchored.iter().enumerate().filter(|(_, a)| **a) {
+        let r = sets.find(k as u32);
+        root_anchored[r as usize] = true;
+    }
+    (0..n as u32)
+        .map(|k| root_anchored[sets.find(k) as usize])
+        .collect()
 }
 
 /// Clusters of particles joined by `intact_bonds` that contain no `anchored` particle (the
@@ -173,6 +225,33 @@ mod tests {
         assert_eq!(d.fines, 1);
         assert!((d.fines_area_m2 - PI).abs() < 1e-12);
         assert!((d.chip_area_m2() - 5.0 * PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_main_chip_lies_between_the_passes_and_is_a_share_of_the_ridge() {
+        let chip = |n: usize, area_m2: Real, x: Real| Chip {
+            particles: (0..n as u32).collect(),
+            area_m2,
+            centroid: Vec2::new(x, 0.0),
+        };
+        let rule = MainChipRule {
+            min_particles: 10,
+            min_ridge_fraction: 0.1,
+        };
+        // Passes at 0.08 and 0.12 m, p = 4 mm: the ridge is 1.6e-4 m², the smallest main chip
+        // 1.6e-5 m².
+        let passes = [0.08, 0.12];
+        let find = |chips: &[Chip]| {
+            rule.find(chips, passes.iter().copied(), 0.004)
+                .map(|c| c.area_m2)
+        };
+        let outside = chip(50, 4e-5, 0.13);
+        let fragment = chip(12, 1.5e-5, 0.10);
+        let main = chip(40, 1.7e-5, 0.10);
+        let few_grains = chip(9, 3e-5, 0.10);
+        assert_eq!(find(&[outside.clone(), fragment.clone()]), None);
+        assert_eq!(find(&[few_grains]), None);
+        assert_eq!(find(&[outside, main, fragment]), Some(1.7e-5));
     }
 
     #[test]

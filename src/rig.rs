@@ -4,7 +4,7 @@
 //! exactly this object, so every front end measures the same way.
 
 use crate::blob;
-use crate::chips::{Debris, damaged_particles, find_debris};
+use crate::chips::{Debris, MainChipRule, attached_particles, damaged_particles, find_debris};
 use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 const STATE: blob::Kind = blob::Kind {
     magic: b"RCUTRIG\0",
-    version: 2,
+    version: 3,
     what: "cutting rig state",
 };
 
@@ -152,7 +152,9 @@ pub struct CuttingRig {
     fixed_walls: usize,
     anchored: Vec<bool>,
     record_every_steps: u64,
-    main_chip_min_particles: usize,
+    main_chip: MainChipRule,
+    /// The scene's penetration p, which scales the main chip's smallest area.
+    design_penetration_m: Real,
     chip_damage_threshold: Option<Real>,
     /// The scene's two pass positions and depth profile, for hosts that drive an LCM.
     planned_passes: [Real; 2],
@@ -208,7 +210,8 @@ impl CuttingRig {
             record_every_steps: params.record_every_steps,
             planned_passes: params.pass_positions(width_m).into(),
             pass_profile: params.pass().into(),
-            main_chip_min_particles: params.main_chip_min_particles,
+            main_chip: params.main_chip_rule(),
+            design_penetration_m: params.penetration_m,
             chip_damage_threshold: params.chip_damage_threshold,
             passes: Vec::new(),
             cutter: None,
@@ -392,20 +395,14 @@ impl CuttingRig {
         &self.debris
     }
 
-    /// Area of the main chip: the largest chip of at least `main_chip_min_particles` whose
-    /// centroid lies strictly between the outermost passes.
+    /// Area of the main chip between the passes, if one formed (`chips::MainChipRule`).
     pub fn main_chip_area_m2(&self) -> Option<Real> {
-        let xs = self.passes.iter().map(|p| p.result.x_m);
-        let lo = xs.clone().fold(Real::INFINITY, Real::min);
-        let hi = xs.fold(Real::NEG_INFINITY, Real::max);
-        self.debris
-            .chips
-            .iter()
-            .find(|c| {
-                c.particles.len() >= self.main_chip_min_particles
-                    && c.centroid.x > lo
-                    && c.centroid.x < hi
-            })
+        self.main_chip
+            .find(
+                &self.debris.chips,
+                self.passes.iter().map(|p| p.result.x_m),
+                self.design_penetration_m,
+            )
             .map(|c| c.area_m2)
     }
 
@@ -550,28 +547,85 @@ impl CuttingRig {
         })
     }
 
-    /// The cutter's tip goes the current penetration below the surface at `x`: the highest
-    /// particle top within the tip's reach now, so placing it never overlaps a particle. (Rock
-    /// that an earlier pass lifted, or a fragment over `x`, thus moves the reference; measuring
-    /// from the original surface instead would place the tip inside lifted rock.)
+    /// The cutter's tip goes the current penetration below the surface at `x`: the highest top
+    /// of a particle within the tip's reach that is still bonded to the block, raised only as
+    /// far as it takes for no particle to touch the placed cutter. Rock that an earlier pass
+    /// lifted but did not free thus moves the reference (measuring from the original surface
+    /// would place the tip inside it); debris moves it only where it lies in the cutter's way
+    /// (a fragment thrown over `x` once made the second pass stop above the rock).
     fn place_cutter(&mut self, x: Real) -> Result<()> {
         let p = &self.sim.particles;
+        let attached = attached_particles(
+            p.len(),
+            self.sim
+                .contacts()
+                .iter()
+                .filter(|c| c.bond == BondState::Intact)
+                .map(|c| (c.i, c.j)),
+            &self.anchored,
+        );
         let half = 0.5 * self.tool.tip_width_m;
-        let surface = p
+        let rock_top = p
             .pos
             .iter()
             .zip(&p.radius)
-            .filter(|(c, r)| (c.x - x).abs() < half + **r)
-            .map(|(c, r)| c.y + r)
+            .zip(&attached)
+            .filter(|((c, r), attached)| **attached && (c.x - x).abs() < half + **r)
+            .map(|((c, r), _)| c.y + r)
             .fold(Real::NEG_INFINITY, Real::max);
-        if !surface.is_finite() {
+        if !rock_top.is_finite() {
             return Err(Error::NoResult(format!(
                 "LCM: no rock under the cutter at x = {x} m"
             )));
         }
+        let tool = self.tool;
+        let segments = |tip_y: Real| {
+            outline(
+                x,
+                tip_y,
+                tool.tip_width_m,
+                tool.flank_angle_rad,
+                tool.height_m,
+            )
+            .into_iter()
+            .map(|(a, b)| Wall::new("cutter", a, b, 0.0, 0.0, 0.0))
+            .collect::<Vec<_>>()
+        };
+        let deepest_overlap = |tip_y: Real| {
+            let walls = segments(tip_y);
+            p.pos
+                .iter()
+                .zip(&p.radius)
+                .flat_map(|(c, r)| walls.iter().map(move |w| r - w.distance(*c)))
+                .fold(0.0, Real::max)
+        };
+        // Each rise clears the particle that overlapped most; a few suffice in practice. With
+        // the tip above every particle top in the cutter's footprint nothing can touch it, so
+        // the rises stop there at the latest (a cloud of fragments over the block).
+        let spread = tool.height_m * tool.flank_angle_rad.tan();
+        let above_all = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .filter(|(c, r)| (c.x - x).abs() < half + spread + **r)
+            .map(|(c, r)| c.y + r)
+            .fold(rock_top, Real::max)
+            + self.penetration_m;
+        let mut surface = rock_top;
+        loop {
+            let overlap = deepest_overlap(surface - self.penetration_m);
+            if overlap <= 0.0 {
+                break;
+            }
+            // Plus a clearance far above round-off, so an overlap of a few ulps cannot stall.
+            surface += overlap + 1e-9 * self.sim.material.radius_min_m;
+            if surface >= above_all {
+                surface = above_all;
+                break;
+            }
+        }
         let first_wall = self.sim.walls.len();
         let (kn, ks) = (self.sim.material.kn(), self.sim.material.ks());
-        let tool = self.tool;
         for (a, b) in outline(
             x,
             surface - self.penetration_m,

@@ -3,8 +3,9 @@
 //!
 //! Generation: random non-overlapping centres at reduced radii inside a walled box, radii grown
 //! in stages to the target porosity with frictionless cycling and quenched to rest, floaters
-//! (fewer than 2 contacts) removed, a disk carved out if asked for, a stress-free contact bond
-//! installed at every contact, and the particles renumbered along a Z-order curve.
+//! (fewer than 2 contacts) removed, a stress-free contact bond installed at every contact, and
+//! the particles renumbered along a Z-order curve. The box is a rectangle's outline or, for a
+//! disk, a polygon on its circle.
 
 use crate::error::{Error, Result, check_positive, check_range};
 use crate::material::{Material, RadiusDistribution};
@@ -19,6 +20,10 @@ use std::path::{Path, PathBuf};
 
 /// Format version written into specimen files.
 const SPECIMEN_VERSION: u32 = 1;
+
+/// Version of the generator, part of the cache key: a specimen cached by an older generator is
+/// made again. 2: disks are packed inside a circular wall instead of carved from a square.
+const GENERATOR_VERSION: u32 = 2;
 
 /// Particles with fewer contacts are floaters and removed. Two, not PFC's three: every contact
 /// becomes a bond that carries normal and shear force, so two bonds hold a disk (three are
@@ -65,7 +70,55 @@ impl Shape {
             }
         }
     }
+
+    /// Area of the outline (m² per m depth).
+    fn area(&self) -> Real {
+        match *self {
+            Shape::Rectangle { width_m, height_m } => width_m * height_m,
+            Shape::Disk { diameter_m } => std::f64::consts::PI * 0.25 * diameter_m * diameter_m,
+        }
+    }
+
+    /// Whether a disk of radius `r` centred at `p` lies inside the outline.
+    fn contains(&self, p: Vec2, r: Real) -> bool {
+        let (lo, hi) = self.packing_box();
+        match *self {
+            Shape::Rectangle { .. } => {
+                p.x - r >= lo.x && p.x + r <= hi.x && p.y - r >= lo.y && p.y + r <= hi.y
+            }
+            Shape::Disk { diameter_m } => p.norm() + r <= 0.5 * diameter_m,
+        }
+    }
+
+    /// The container the packing is grown in, walls in counter-clockwise order: the box for a
+    /// rectangle; for a disk a polygon on its circle (as PFC packs a Brazilian disk inside a
+    /// circular wall), so the rim is as densely packed as the interior rather than carved.
+    fn packing_walls(&self, kn: Real, ks: Real) -> Vec<Wall> {
+        let (lo, hi) = self.packing_box();
+        match *self {
+            Shape::Rectangle { .. } => vec![
+                Wall::new("bottom", lo, Vec2::new(hi.x, lo.y), kn, ks, 0.0),
+                Wall::new("right", Vec2::new(hi.x, lo.y), hi, kn, ks, 0.0),
+                Wall::new("top", hi, Vec2::new(lo.x, hi.y), kn, ks, 0.0),
+                Wall::new("left", Vec2::new(lo.x, hi.y), lo, kn, ks, 0.0),
+            ],
+            Shape::Disk { diameter_m } => {
+                let r = 0.5 * diameter_m;
+                let vertex = |k: usize| {
+                    let a = 2.0 * std::f64::consts::PI * k as Real / DISK_WALL_SEGMENTS as Real;
+                    Vec2::new(r * a.cos(), r * a.sin())
+                };
+                (0..DISK_WALL_SEGMENTS)
+                    .map(|k| Wall::new("rim", vertex(k), vertex(k + 1), kn, ks, 0.0))
+                    .collect()
+            }
+        }
+    }
 }
+
+/// Segments of the polygon a disk specimen is packed in: the gap between chord and circle is
+/// 0.1 % of the radius.
+const DISK_WALL_SEGMENTS: usize = 72;
 
 /// How to make a specimen besides its material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -108,16 +161,18 @@ impl Specimen {
         material.validate()?;
         params.shape.validate(material)?;
         let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-        let (lo, hi) = params.shape.packing_box();
-        let box_area = (hi.x - lo.x) * (hi.y - lo.y);
-        let radii = sample_radii(material, (1.0 - material.porosity) * box_area, &mut rng)?;
+        let radii = sample_radii(
+            material,
+            (1.0 - material.porosity) * params.shape.area(),
+            &mut rng,
+        )?;
         const START_SCALE: Real = 0.6;
         let small: Vec<Real> = radii.iter().map(|r| r * START_SCALE).collect();
-        let pos = place_without_overlap(&small, lo, hi, &mut rng)?;
+        let pos = place_without_overlap(&small, &params.shape, &mut rng)?;
 
-        // Frictionless, unbonded packing inside four walls. Packing stiffness and density are
-        // fixed, so the geometry depends only on radii, porosity, shape and seed (and one
-        // cached specimen serves every stiffness a calibration tries).
+        // Frictionless, unbonded packing inside the outline's walls. Packing stiffness and
+        // density are fixed, so the geometry depends only on radii, porosity, shape and seed
+        // (and one cached specimen serves every stiffness a calibration tries).
         let packing_material = Material {
             friction: 0.0,
             contact_modulus_pa: PACKING_MODULUS_PA,
@@ -130,28 +185,15 @@ impl Specimen {
             ..SimConfig::default()
         };
         let (kn, ks) = (packing_material.kn(), packing_material.ks());
-        let walls = vec![
-            Wall::new("bottom", lo, Vec2::new(hi.x, lo.y), kn, ks, 0.0),
-            Wall::new("right", Vec2::new(hi.x, lo.y), hi, kn, ks, 0.0),
-            Wall::new("top", hi, Vec2::new(lo.x, hi.y), kn, ks, 0.0),
-            Wall::new("left", Vec2::new(lo.x, hi.y), lo, kn, ks, 0.0),
-        ];
+        let walls = params.shape.packing_walls(kn, ks);
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
         grow_to_porosity(&mut sim, &radii, START_SCALE)?;
         eliminate_floaters(&mut sim, MIN_CONTACTS);
 
-        if let Shape::Disk { diameter_m } = params.shape {
-            let r_disk = 0.5 * diameter_m;
-            let keep: Vec<bool> = sim
-                .particles
-                .pos
-                .iter()
-                .zip(&sim.particles.radius)
-                .map(|(p, r)| p.norm() + r <= r_disk)
-                .collect();
+        if let Shape::Disk { .. } = params.shape {
+            // The rim's contacts do not become bonds: particles held only by it are floaters.
             sim.remove_walls();
-            sim.retain_particles(&keep);
             sim.refresh_contacts();
             eliminate_floaters(&mut sim, MIN_CONTACTS);
         }
@@ -164,16 +206,12 @@ impl Specimen {
             .collect();
         let (positions, radii, bonds) =
             spatial_order(&sim.particles.pos, &sim.particles.radius, &bonds);
-        let outline = match params.shape {
-            Shape::Rectangle { width_m, height_m } => width_m * height_m,
-            Shape::Disk { diameter_m } => std::f64::consts::PI * 0.25 * diameter_m * diameter_m,
-        };
         Ok(Specimen {
             format_version: SPECIMEN_VERSION,
             material: material.name.clone(),
             shape: params.shape,
             seed: params.seed,
-            porosity: 1.0 - sim.particles.solid_area() / outline,
+            porosity: 1.0 - sim.particles.solid_area() / params.shape.area(),
             positions,
             radii,
             bonds,
@@ -204,7 +242,7 @@ impl Specimen {
     /// Where `load_or_generate` keeps the specimen for these inputs in `dir`.
     pub fn cache_path(material: &Material, params: &GenerationParams, dir: &Path) -> PathBuf {
         let key = format!(
-            "v{SPECIMEN_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "v{SPECIMEN_VERSION}g{GENERATOR_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             material.radius_min_m,
             material.radius_max_m,
             material.radius_distribution,
@@ -345,12 +383,8 @@ fn sample_radii(material: &Material, solid_area: Real, rng: &mut ChaCha8Rng) -> 
 }
 
 /// Random sequential placement of disks that do not overlap each other or leave the box.
-fn place_without_overlap(
-    radii: &[Real],
-    lo: Vec2,
-    hi: Vec2,
-    rng: &mut ChaCha8Rng,
-) -> Result<Vec<Vec2>> {
+fn place_without_overlap(radii: &[Real], shape: &Shape, rng: &mut ChaCha8Rng) -> Result<Vec<Vec2>> {
+    let (lo, hi) = shape.packing_box();
     let r_max = radii.iter().cloned().fold(0.0, Real::max);
     let cell = 2.0 * r_max;
     let nx = ((hi.x - lo.x) / cell).ceil().max(1.0) as usize;
@@ -370,6 +404,9 @@ fn place_without_overlap(
                 rng.gen_range(lo.x + r..hi.x - r),
                 rng.gen_range(lo.y + r..hi.y - r),
             );
+            if !shape.contains(p, r) {
+                continue;
+            }
             let (cx, cy) = cell_of(p);
             let free = (cx.saturating_sub(1)..=(cx + 1).min(nx - 1)).all(|x| {
                 (cy.saturating_sub(1)..=(cy + 1).min(ny - 1)).all(|y| {

@@ -134,3 +134,72 @@ fn the_rig_refuses_what_it_cannot_do() {
     assert_eq!(r.outputs().passes, 2);
     assert!(r.outputs().stable);
 }
+
+/// The block with one loose disk (no bonds) of radius `r` centred at `centre`.
+fn block_with_loose_disk(centre: rockcut::math::Vec2, r: f64) -> rockcut::specimen::Specimen {
+    let mut block = coarse_block().clone();
+    block.positions.push(centre);
+    block.radii.push(r);
+    block
+}
+
+/// Highest particle top of the unchanged block within reach of a tip centred at `x`.
+fn rock_top_under(x: f64, tip_width_m: f64) -> f64 {
+    let block = coarse_block();
+    block
+        .positions
+        .iter()
+        .zip(&block.radii)
+        .filter(|(c, r)| (c.x - x).abs() < 0.5 * tip_width_m + **r)
+        .map(|(c, r)| c.y + r)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Deepest overlap of any particle with the cutter (the last three walls); ≤ 0 is clear.
+fn cutter_overlap(rig: &CuttingRig) -> f64 {
+    let sim = rig.simulation();
+    let p = &sim.particles;
+    let cutter = &sim.walls[sim.walls.len() - 3..];
+    p.pos
+        .iter()
+        .zip(&p.radius)
+        .flat_map(|(c, r)| cutter.iter().map(move |w| r - w.distance(*c)))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// A fragment above the surface does not become the surface the cutter measures from (it once
+/// made a second pass stop above the rock and do no work), and a grain lying in the cutter's
+/// way lifts it clear rather than being overlapped.
+#[test]
+fn debris_does_not_move_the_surface_unless_it_is_in_the_cutters_way() {
+    use rockcut::math::Vec2;
+    let p = params(1);
+    let x = 0.04;
+    let r = coarse_basalt().radius_max_m;
+    let top = rock_top_under(x, p.tip_width_m);
+
+    let above = block_with_loose_disk(Vec2::new(x, top + 3e-3 + r), r);
+    let mut rig = CuttingRig::new(&coarse_basalt(), &above, &p).unwrap();
+    rig.set_lateral_position(x).unwrap();
+    let sim = rig.simulation();
+    let tip_y = sim.walls[sim.walls.len() - 2].a.y;
+    assert_eq!(
+        tip_y, top,
+        "the tip starts on the rock, not on the fragment above it"
+    );
+    assert!(cutter_overlap(&rig) <= 0.0);
+
+    let lying = block_with_loose_disk(Vec2::new(x, top + 0.9 * r), r);
+    let mut rig = CuttingRig::new(&coarse_basalt(), &lying, &p).unwrap();
+    rig.set_lateral_position(x).unwrap();
+    let sim = rig.simulation();
+    let tip_y = sim.walls[sim.walls.len() - 2].a.y;
+    assert!(
+        cutter_overlap(&rig) <= 1e-12 * r,
+        "the cutter overlaps a grain"
+    );
+    assert!(
+        tip_y >= top + 1.9 * r - 1e-9 && tip_y < top + 2.0 * r,
+        "tip {tip_y} m for a grain of radius {r} m lying on the rock top {top} m"
+    );
+}

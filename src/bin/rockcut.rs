@@ -63,6 +63,9 @@ struct ChipsArgs {
     /// Smallest cluster (particles) that counts as the main chip.
     #[arg(long, default_value_t = 10)]
     main_chip_min_particles: usize,
+    /// Smallest main chip as a fraction of p·s, the ridge between the grooves (0 to 1).
+    #[arg(long, default_value_t = 0.1)]
+    main_chip_min_ridge_fraction: f64,
 }
 
 #[derive(Args)]
@@ -556,10 +559,21 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
         .map(|p| p.iter().filter_map(|q| q["x_m"].as_f64()).collect())
         .unwrap_or_default();
     let work = cut["total_work_j_per_m"].as_f64().unwrap_or(f64::NAN);
-    let (lo, hi) = (
-        xs.iter().copied().fold(f64::INFINITY, f64::min),
-        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
+    let penetration = cut["penetration_m"].as_f64().ok_or_else(|| Error::Parse {
+        what: "cut.json".into(),
+        detail: "no penetration_m".into(),
+    })?;
+    rockcut::error::check_range(
+        "--main-chip-min-ridge-fraction",
+        args.main_chip_min_ridge_fraction,
+        0.0,
+        1.0,
+        "0 to 1",
+    )?;
+    let rule = rockcut::chips::MainChipRule {
+        min_particles: args.main_chip_min_particles,
+        min_ridge_fraction: args.main_chip_min_ridge_fraction,
+    };
     let anchored = rockcut::rig::anchored_by_walls(&sim);
     println!(
         "{}: work {work:.1} J/m, passes at {:?} m",
@@ -579,11 +593,7 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
             ),
         };
         let debris = rockcut::rig::debris_of(&sim, &anchored, threshold);
-        let main = debris.chips.iter().find(|c| {
-            c.particles.len() >= args.main_chip_min_particles
-                && c.centroid.x > lo
-                && c.centroid.x < hi
-        });
+        let main = rule.find(&debris.chips, xs.iter().copied(), penetration);
         let area = debris.chip_area_m2();
         println!(
             "  damage threshold {:>5}: chips {area:.3e} m² ({} clusters, {} fines), main chip {}, \

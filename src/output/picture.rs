@@ -156,20 +156,18 @@ impl Scene {
             .collect();
         let walls: Vec<_> = sim.walls.iter().map(|w| (w.a, w.b)).collect();
 
-        // Where there are walls, the frame is theirs (with a margin of a fifth of their span),
-        // so a few grains flung far off do not shrink the specimen to a strip.
+        // Where there are walls, the frame is the square around them (plus a fifth of their
+        // span), so a few grains flung far off do not shrink the specimen to a strip, and
+        // walls that span one axis only (a Brazilian test's jaws) do not crop the other.
         let mut frame = Bounds::default();
         for &(a, b) in &walls {
             frame.add(a);
             frame.add(b);
         }
-        let margin = 0.2 * frame.size().max();
+        let centre = 0.5 * (frame.min + frame.max);
+        let reach = 0.7 * frame.size().max();
         let inside = |c: Vec2| {
-            walls.is_empty()
-                || (c.x >= frame.min.x - margin
-                    && c.x <= frame.max.x + margin
-                    && c.y >= frame.min.y - margin
-                    && c.y <= frame.max.y + margin)
+            walls.is_empty() || ((c.x - centre.x).abs() <= reach && (c.y - centre.y).abs() <= reach)
         };
         let mut bounds = Bounds::default();
         for &(c, r, _) in disks.iter().filter(|d| inside(d.0)) {

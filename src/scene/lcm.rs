@@ -5,6 +5,7 @@
 
 use super::cutter::{Pass, Profile};
 use crate::chips::Debris;
+use crate::chips::MainChipRule;
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -36,6 +37,10 @@ pub struct LcmParams {
     pub record_every_steps: u64,
     /// Smallest detached cluster (particles) that counts as the main chip between the grooves.
     pub main_chip_min_particles: usize,
+    /// Smallest main chip as a fraction of p·s, the ridge between the grooves (see
+    /// `chips::MainChipRule`). 0.1: the paper's chips are 0.35–0.76 of p·s, the fragments
+    /// that spall off a groove's rim in these runs 0.03–0.05.
+    pub main_chip_min_ridge_fraction: Real,
     /// Chip criterion. None: a chip is a bonded cluster not connected to the base. Some(f):
     /// bonds touching a particle that lost more than the fraction f of its bonds (crushed zone,
     /// crack faces) do not connect, so a slab hanging on crushed material counts as detached.
@@ -56,6 +61,7 @@ impl Default for LcmParams {
             tool_friction: 0.0,
             record_every_steps: 100,
             main_chip_min_particles: 10,
+            main_chip_min_ridge_fraction: 0.1,
             chip_damage_threshold: None,
             sim: SimConfig::default(),
         }
@@ -63,6 +69,14 @@ impl Default for LcmParams {
 }
 
 impl LcmParams {
+    /// What counts as the main chip.
+    pub fn main_chip_rule(&self) -> MainChipRule {
+        MainChipRule {
+            min_particles: self.main_chip_min_particles,
+            min_ridge_fraction: self.main_chip_min_ridge_fraction,
+        }
+    }
+
     /// Positions of the two passes (m).
     pub fn pass_positions(&self, block_width_m: Real) -> (Real, Real) {
         let x1 = self
@@ -119,6 +133,13 @@ impl LcmParams {
             ));
         }
         check_range("tool_friction", self.tool_friction, 0.0, 10.0, "0 to 10")?;
+        check_range(
+            "main_chip_min_ridge_fraction",
+            self.main_chip_min_ridge_fraction,
+            0.0,
+            1.0,
+            "0 to 1",
+        )?;
         if let Some(f) = self.chip_damage_threshold {
             check_range("chip_damage_threshold", f, 0.0, 1.0, "0 to 1")?;
         }
