@@ -554,76 +554,11 @@ impl CuttingRig {
     /// would place the tip inside it); debris moves it only where it lies in the cutter's way
     /// (a fragment thrown over `x` once made the second pass stop above the rock).
     fn place_cutter(&mut self, x: Real) -> Result<()> {
-        let p = &self.sim.particles;
-        let attached = attached_particles(
-            p.len(),
-            self.sim
-                .contacts()
-                .iter()
-                .filter(|c| c.bond == BondState::Intact)
-                .map(|c| (c.i, c.j)),
-            &self.anchored,
-        );
-        let half = 0.5 * self.tool.tip_width_m;
-        let rock_top = p
-            .pos
-            .iter()
-            .zip(&p.radius)
-            .zip(&attached)
-            .filter(|((c, r), attached)| **attached && (c.x - x).abs() < half + **r)
-            .map(|((c, r), _)| c.y + r)
-            .fold(Real::NEG_INFINITY, Real::max);
-        if !rock_top.is_finite() {
-            return Err(Error::NoResult(format!(
-                "LCM: no rock under the cutter at x = {x} m"
-            )));
-        }
+        let rock_top = self.attached_rock_top(x).ok_or_else(|| {
+            Error::NoResult(format!("LCM: no rock under the cutter at x = {x} m"))
+        })?;
+        let surface = self.clear_of_particles(x, rock_top);
         let tool = self.tool;
-        let segments = |tip_y: Real| {
-            outline(
-                x,
-                tip_y,
-                tool.tip_width_m,
-                tool.flank_angle_rad,
-                tool.height_m,
-            )
-            .into_iter()
-            .map(|(a, b)| Wall::new("cutter", a, b, 0.0, 0.0, 0.0))
-            .collect::<Vec<_>>()
-        };
-        let deepest_overlap = |tip_y: Real| {
-            let walls = segments(tip_y);
-            p.pos
-                .iter()
-                .zip(&p.radius)
-                .flat_map(|(c, r)| walls.iter().map(move |w| r - w.distance(*c)))
-                .fold(0.0, Real::max)
-        };
-        // Each rise clears the particle that overlapped most; a few suffice in practice. With
-        // the tip above every particle top in the cutter's footprint nothing can touch it, so
-        // the rises stop there at the latest (a cloud of fragments over the block).
-        let spread = tool.height_m * tool.flank_angle_rad.tan();
-        let above_all = p
-            .pos
-            .iter()
-            .zip(&p.radius)
-            .filter(|(c, r)| (c.x - x).abs() < half + spread + **r)
-            .map(|(c, r)| c.y + r)
-            .fold(rock_top, Real::max)
-            + self.penetration_m;
-        let mut surface = rock_top;
-        loop {
-            let overlap = deepest_overlap(surface - self.penetration_m);
-            if overlap <= 0.0 {
-                break;
-            }
-            // Plus a clearance far above round-off, so an overlap of a few ulps cannot stall.
-            surface += overlap + 1e-9 * self.sim.material.radius_min_m;
-            if surface >= above_all {
-                surface = above_all;
-                break;
-            }
-        }
         let first_wall = self.sim.walls.len();
         let (kn, ks) = (self.sim.material.kn(), self.sim.material.ks());
         for (a, b) in outline(
@@ -677,6 +612,78 @@ impl CuttingRig {
             let closed = self.live_result(record);
             if let Some(record) = self.passes.last_mut() {
                 record.result = closed;
+            }
+        }
+    }
+
+    /// The highest top of a particle within the tip's reach at `x` that is bonded to the block
+    /// (through intact bonds to the particles the fixed walls hold).
+    fn attached_rock_top(&self, x: Real) -> Option<Real> {
+        let p = &self.sim.particles;
+        let attached = attached_particles(
+            p.len(),
+            self.sim
+                .contacts()
+                .iter()
+                .filter(|c| c.bond == BondState::Intact)
+                .map(|c| (c.i, c.j)),
+            &self.anchored,
+        );
+        let half = 0.5 * self.tool.tip_width_m;
+        let top = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .zip(&attached)
+            .filter(|((c, r), attached)| **attached && (c.x - x).abs() < half + **r)
+            .map(|((c, r), _)| c.y + r)
+            .fold(Real::NEG_INFINITY, Real::max);
+        top.is_finite().then_some(top)
+    }
+
+    /// The lowest surface reference from `rock_top` up at which the cutter, its tip the current
+    /// penetration below it, touches no particle. Each rise clears the particle that overlapped
+    /// most; a few suffice in practice. With the tip above every particle top in the cutter's
+    /// footprint nothing can touch it, so the rises stop there at the latest (a cloud of
+    /// fragments over the block).
+    fn clear_of_particles(&self, x: Real, rock_top: Real) -> Real {
+        let (p, tool) = (&self.sim.particles, self.tool);
+        let deepest_overlap = |tip_y: Real| {
+            let walls: Vec<Wall> = outline(
+                x,
+                tip_y,
+                tool.tip_width_m,
+                tool.flank_angle_rad,
+                tool.height_m,
+            )
+            .into_iter()
+            .map(|(a, b)| Wall::new("cutter", a, b, 0.0, 0.0, 0.0))
+            .collect();
+            p.pos
+                .iter()
+                .zip(&p.radius)
+                .flat_map(|(c, r)| walls.iter().map(move |w| r - w.distance(*c)))
+                .fold(0.0, Real::max)
+        };
+        let reach = 0.5 * tool.tip_width_m + tool.height_m * tool.flank_angle_rad.tan();
+        let above_all = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .filter(|(c, r)| (c.x - x).abs() < reach + **r)
+            .map(|(c, r)| c.y + r)
+            .fold(rock_top, Real::max)
+            + self.penetration_m;
+        let mut surface = rock_top;
+        loop {
+            let overlap = deepest_overlap(surface - self.penetration_m);
+            if overlap <= 0.0 {
+                return surface;
+            }
+            // Plus a clearance far above round-off, so an overlap of a few ulps cannot stall.
+            surface += overlap + 1e-9 * self.sim.material.radius_min_m;
+            if surface >= above_all {
+                return above_all;
             }
         }
     }
