@@ -88,8 +88,9 @@ struct LcmArgs {
     /// Use a constant-speed depth profile at this speed (m/s) instead of the disc kinematics.
     #[arg(long)]
     constant_speed_m_per_s: Option<f64>,
-    /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1).
-    /// Not converged at the default: see docs/lcm.md for what halving it changes.
+    /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1;
+    /// 1 is the real speed). It costs accuracy: at the default the work is about 3× the
+    /// unscaled cut's (docs/lcm.md).
     #[arg(long, default_value_t = 25.0)]
     rate_scale: f64,
     /// Block width (mm).
@@ -103,6 +104,9 @@ struct LcmArgs {
     /// has ~4× fewer disks and runs ~8× faster.
     #[arg(long, default_value_t = 2.0)]
     grain_scale: f64,
+    /// Smallest main chip as a fraction of p·s, the ridge between the grooves (0 to 1).
+    #[arg(long, default_value_t = 0.1)]
+    main_chip_min_ridge_fraction: f64,
     #[command(flatten)]
     run: RunArgs,
 }
@@ -142,6 +146,7 @@ impl LcmArgs {
                 },
             },
             rate_scale: self.rate_scale,
+            main_chip_min_ridge_fraction: self.main_chip_min_ridge_fraction,
             ..LcmParams::default()
         };
         p.sim.threads = self.threads();
