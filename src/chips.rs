@@ -1,6 +1,7 @@
 //! Chips: bonded clusters that no longer connect to the fixed base, found by union–find over
 //! the intact bonds. Single loose particles are crushed fines, counted apart.
 
+use crate::error::{Result, check_range};
 use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -27,6 +28,16 @@ pub struct MainChipRule {
 }
 
 impl MainChipRule {
+    pub fn validate(&self) -> Result<()> {
+        check_range(
+            "main_chip_min_ridge_fraction",
+            self.min_ridge_fraction,
+            0.0,
+            1.0,
+            "0 to 1",
+        )
+    }
+
     /// The main chip among `chips` (largest first) for passes spanning `pass_x_m` at design
     /// penetration `penetration_m`, if one formed.
     pub fn find<'a>(
@@ -107,6 +118,19 @@ pub fn attached_particles(
     intact_bonds: impl Iterator<Item = (u32, u32)>,
     anchored: &[bool],
 ) -> Vec<bool> {
+    let (mut sets, root_anchored) = bonded_clusters(n, intact_bonds, anchored);
+    (0..n as u32)
+        .map(|k| root_anchored[sets.find(k) as usize])
+        .collect()
+}
+
+/// The clusters `intact_bonds` join, and for each cluster root whether it holds an
+/// `anchored` particle.
+fn bonded_clusters(
+    n: usize,
+    intact_bonds: impl Iterator<Item = (u32, u32)>,
+    anchored: &[bool],
+) -> (DisjointSets, Vec<bool>) {
     let mut sets = DisjointSets::new(n);
     for (i, j) in intact_bonds {
         sets.union(i, j);
@@ -116,9 +140,7 @@ pub fn attached_particles(
         let r = sets.find(k as u32);
         root_anchored[r as usize] = true;
     }
-    (0..n as u32)
-        .map(|k| root_anchored[sets.find(k) as usize])
-        .collect()
+    (sets, root_anchored)
 }
 
 /// Clusters of particles joined by `intact_bonds` that contain no `anchored` particle (the
@@ -131,17 +153,7 @@ pub fn find_debris(
     anchored: &[bool],
 ) -> Debris {
     let n = positions.len();
-    let mut sets = DisjointSets::new(n);
-    for (i, j) in intact_bonds {
-        sets.union(i, j);
-    }
-    let mut root_anchored = vec![false; n];
-    for (k, &a) in anchored.iter().enumerate() {
-        if a {
-            let r = sets.find(k as u32);
-            root_anchored[r as usize] = true;
-        }
-    }
+    let (mut sets, root_anchored) = bonded_clusters(n, intact_bonds, anchored);
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); n];
     for k in 0..n as u32 {
         let r = sets.find(k);

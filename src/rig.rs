@@ -620,15 +620,7 @@ impl CuttingRig {
     /// (through intact bonds to the particles the fixed walls hold).
     fn attached_rock_top(&self, x: Real) -> Option<Real> {
         let p = &self.sim.particles;
-        let attached = attached_particles(
-            p.len(),
-            self.sim
-                .contacts()
-                .iter()
-                .filter(|c| c.bond == BondState::Intact)
-                .map(|c| (c.i, c.j)),
-            &self.anchored,
-        );
+        let attached = attached_particles(p.len(), intact_bonds(&self.sim), &self.anchored);
         let half = 0.5 * self.tool.tip_width_m;
         let top = p
             .pos
@@ -697,12 +689,7 @@ impl CuttingRig {
 /// touching damaged particles ignored when a damage threshold is given (`LcmParams`).
 pub fn debris_of(sim: &Simulation, anchored: &[bool], damage_threshold: Option<Real>) -> Debris {
     let p = &sim.particles;
-    let intact: Vec<(u32, u32)> = sim
-        .contacts()
-        .iter()
-        .filter(|c| c.bond == BondState::Intact)
-        .map(|c| (c.i, c.j))
-        .collect();
+    let intact: Vec<(u32, u32)> = intact_bonds(sim).collect();
     let damaged = damage_threshold
         .map(|f| damaged_particles(p.len(), &intact, sim.breaks.iter().map(|b| (b.i, b.j)), f));
     let sound = |&(i, j): &(u32, u32)| {
@@ -716,6 +703,14 @@ pub fn debris_of(sim: &Simulation, anchored: &[bool], damage_threshold: Option<R
         intact.iter().copied().filter(sound),
         anchored,
     )
+}
+
+/// The particle pairs still held by a bond.
+fn intact_bonds(sim: &Simulation) -> impl Iterator<Item = (u32, u32)> + '_ {
+    sim.contacts()
+        .iter()
+        .filter(|c| c.bond == BondState::Intact)
+        .map(|c| (c.i, c.j))
 }
 
 /// The particles a finished cut's fixed walls hold (for `debris_of` on a saved state).

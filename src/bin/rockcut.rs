@@ -568,17 +568,11 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
         what: "cut.json".into(),
         detail: "no penetration_m".into(),
     })?;
-    rockcut::error::check_range(
-        "--main-chip-min-ridge-fraction",
-        args.main_chip_min_ridge_fraction,
-        0.0,
-        1.0,
-        "0 to 1",
-    )?;
     let rule = rockcut::chips::MainChipRule {
         min_particles: args.main_chip_min_particles,
         min_ridge_fraction: args.main_chip_min_ridge_fraction,
     };
+    rule.validate()?;
     let anchored = rockcut::rig::anchored_by_walls(&sim);
     println!(
         "{}: work {work:.1} J/m, passes at {:?} m",

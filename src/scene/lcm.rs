@@ -133,13 +133,7 @@ impl LcmParams {
             ));
         }
         check_range("tool_friction", self.tool_friction, 0.0, 10.0, "0 to 10")?;
-        check_range(
-            "main_chip_min_ridge_fraction",
-            self.main_chip_min_ridge_fraction,
-            0.0,
-            1.0,
-            "0 to 1",
-        )?;
+        self.main_chip_rule().validate()?;
         if let Some(f) = self.chip_damage_threshold {
             check_range("chip_damage_threshold", f, 0.0, 1.0, "0 to 1")?;
         }
