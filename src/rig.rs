@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 const STATE: blob::Kind = blob::Kind {
     magic: b"RCUTRIG\0",
-    version: 3,
+    version: 4,
     what: "cutting rig state",
 };
 
@@ -45,6 +45,8 @@ struct ActiveCutter {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct PassRecord {
     result: PassResult,
+    /// Simulation time at which the cutter was placed: the origin of the pass's depth profile.
+    started_s: Real,
     breaks_before: (usize, usize),
     /// Force summed over the steps since the last curve point.
     force_sum: Real,
@@ -328,17 +330,52 @@ impl CuttingRig {
     ) -> Result<u64> {
         pass.validate()?;
         self.set_lateral_position(x_m)?;
-        let start = self.sim.time_s();
+        // A cutter already at `x_m` runs the whole profile again, from now.
+        if let Some(record) = self.passes.last_mut() {
+            record.started_s = self.sim.time_s();
+        }
+        let first = self.sim.step_count();
+        while !self.continue_pass(pass, u64::MAX, on_point)? {}
+        Ok(self.sim.step_count() - first)
+    }
+
+    /// Drives the placed cutter along `pass`'s depth profile (timed from the cutter's
+    /// placement) for at most `max_steps` steps; true once the pass is over. A long pass run in
+    /// pieces, with the rig saved between them, takes the same steps as in one go.
+    pub fn continue_pass(
+        &mut self,
+        pass: &Pass,
+        max_steps: u64,
+        on_point: &mut dyn FnMut(&ForcePoint),
+    ) -> Result<bool> {
+        let Some(start) = self.passes.last().filter(|_| self.cutter.is_some()) else {
+            return Err(Error::invalid(
+                "lateral_position_m",
+                "unset",
+                "a cutter placed before a pass is driven",
+            ));
+        };
+        let start = start.started_s;
         let duration = pass.duration_s();
-        let steps = self.drive(
-            &|sim: &Simulation| sim.time_s() - start < duration,
+        let stop_at = self.sim.step_count().saturating_add(max_steps);
+        let in_pass = |sim: &Simulation| sim.time_s() - start < duration;
+        self.drive(
+            &|sim: &Simulation| in_pass(sim) && sim.step_count() < stop_at,
             &|t, dt| pass.depth_at(t - start + dt),
             on_point,
         )?;
         self.penetration_m = pass.depth_at(self.sim.time_s() - start);
         self.clock_s = self.sim.time_s();
-        self.update_debris();
-        Ok(steps)
+        let done = !in_pass(&self.sim);
+        if done {
+            self.update_debris();
+        }
+        Ok(done)
+    }
+
+    /// Whether the cutter is in place with its pass not yet closed.
+    pub fn has_cutter(&self) -> bool {
+        self.cutter.is_some()
     }
 
     /// Removes the cutter, closing its pass (its work stays counted).
@@ -585,6 +622,7 @@ impl CuttingRig {
                 broken_shear: 0,
                 curve: Vec::new(),
             },
+            started_s: self.sim.time_s(),
             breaks_before: count_modes(&self.sim),
             force_sum: 0.0,
             force_steps: 0,

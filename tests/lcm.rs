@@ -1,7 +1,9 @@
 //! The LCM scene on a small coarse block: it runs in seconds, closes its energy balance, is
-//! deterministic across thread counts, and rejects bad scene values before running.
+//! deterministic across thread counts, resumes from a checkpoint to the bit, and rejects bad
+//! scene values before running.
 
-use rockcut::scene::lcm::{LcmParams, LcmResult, run_lcm};
+use rockcut::rig::CuttingRig;
+use rockcut::scene::lcm::{LcmEvent, LcmParams, LcmResult, continue_lcm, run_lcm};
 
 mod common;
 use common::{coarse_basalt, coarse_block, coarse_lcm};
@@ -61,6 +63,52 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
     );
     let two = run(2);
     assert_eq!(one, two, "1 and 2 threads must give identical results");
+}
+
+/// A cut saved part-way through either pass and resumed (on another thread count) ends with
+/// exactly the numbers of the cut run in one go, and so does the cut run in pieces.
+#[test]
+fn a_cut_resumed_from_a_checkpoint_is_the_cut_run_in_one_go() {
+    let (material, block) = (coarse_basalt(), coarse_block());
+    let whole = run(1);
+    let pieces = 1_500;
+    let mut saved: Vec<(usize, Vec<u8>)> = Vec::new();
+    let mut pass = 0;
+    let rig = CuttingRig::new(&material, block, &params(1)).unwrap();
+    let (chunked, _) = continue_lcm(rig, &params(1), pieces, &mut |event| match event {
+        LcmEvent::Point(k, _) => pass = k,
+        LcmEvent::Checkpoint(rig) => {
+            if saved.last().is_none_or(|(k, _)| *k != pass) {
+                saved.push((pass, rig.to_bytes()));
+            }
+        }
+        LcmEvent::PassDone(..) => {}
+    })
+    .unwrap();
+    assert_eq!(
+        chunked, whole,
+        "a cut run in pieces must be the cut run in one go"
+    );
+    let passes: Vec<usize> = saved.iter().map(|(k, _)| *k).collect();
+    assert_eq!(passes, [0, 1], "a checkpoint in each pass");
+    for (k, bytes) in saved {
+        let rig = CuttingRig::from_bytes(&bytes, 2).unwrap();
+        let (resumed, _) = continue_lcm(rig, &params(2), pieces, &mut |_| {}).unwrap();
+        assert_eq!(resumed, whole, "resumed in pass {}", k + 1);
+    }
+    let other = LcmParams {
+        spacing_m: 0.025,
+        ..params(1)
+    };
+    let rig = CuttingRig::new(&material, block, &params(1)).unwrap();
+    let Err(e) = continue_lcm(rig, &other, pieces, &mut |_| {}) else {
+        panic!("a rig resumed under another scene was accepted");
+    };
+    assert!(
+        e.to_string()
+            .contains("the scene the cutting rig was built from"),
+        "{e}"
+    );
 }
 
 #[test]

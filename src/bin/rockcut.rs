@@ -8,7 +8,7 @@ use rockcut::calibrate::{
 };
 use rockcut::output::{csv::write_csv, picture, vtk};
 use rockcut::scene::cutter::Profile;
-use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, picture_groups, run_lcm};
+use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups};
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
 use rockcut::sweep::run_sweep;
 use rockcut::{Error, Material};
@@ -185,6 +185,16 @@ struct CutArgs {
     /// Output folder.
     #[arg(long, default_value = "results/cut")]
     out: PathBuf,
+    /// Save the whole cut to OUT/checkpoint.bin about every this many minutes of wall time
+    /// (0: never), so a long cut stopped part-way can go on with --resume. It is removed when
+    /// the cut finishes.
+    #[arg(long, default_value_t = 10.0)]
+    checkpoint_every_min: f64,
+    /// Go on from OUT/checkpoint.bin instead of starting over: run the same command again with
+    /// --resume. The numbers are those of a cut run in one go, to the bit; a checkpoint of
+    /// another scene (material, seed, block, any cut setting) is refused.
+    #[arg(long)]
+    resume: bool,
 }
 
 #[derive(Args)]
@@ -474,6 +484,10 @@ fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// Steps between the points at which a cut may be checkpointed (a few seconds of wall time at
+/// paper resolution).
+const CHECKPOINT_STEPS: u64 = 10_000;
+
 fn run_cut(args: &CutArgs) -> Result<(), Error> {
     let material = args.lcm.material()?;
     let params = args.lcm.params(args.spacing_mm * 1e-3);
@@ -481,12 +495,27 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         args.lcm.block_width_mm * 1e-3,
         args.lcm.block_height_mm * 1e-3,
     )?;
-    let block = args.lcm.block(&material)?;
+    if !(args.checkpoint_every_min.is_finite() && args.checkpoint_every_min >= 0.0) {
+        return Err(Error::invalid(
+            "--checkpoint-every-min",
+            args.checkpoint_every_min,
+            "0 (never) or more minutes",
+        ));
+    }
+    let checkpoint = Checkpoint::new(&args.out, cut_identity(args, &material, &params));
+    let rig = if args.resume {
+        checkpoint.load(params.sim.threads)?
+    } else {
+        let block = args.lcm.block(&material)?;
+        rockcut::rig::CuttingRig::new(&material, &block, &params)?
+    };
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
+    let every = Duration::from_secs_f64(60.0 * args.checkpoint_every_min);
+    let mut last_saved = Instant::now();
     let bar = spinner("cutting");
-    let mut picture_error = None;
-    let run = run_lcm(&material, &block, &params, &mut |event| match event {
+    let mut side_error = None;
+    let run = continue_lcm(rig, &params, CHECKPOINT_STEPS, &mut |event| match event {
         LcmEvent::Point(k, q) => bar.set_message(format!(
             "pass {}: penetration {:.2} mm, normal force {:.1} kN/m",
             k + 1,
@@ -498,16 +527,25 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             for ext in ["png", "svg"] {
                 let path = args.out.join(format!("after_pass_{}.{ext}", k + 1));
                 if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
-                    picture_error.get_or_insert(e);
+                    side_error.get_or_insert(e);
                 }
+            }
+        }
+        LcmEvent::Checkpoint(rig) => {
+            if !every.is_zero() && last_saved.elapsed() >= every {
+                if let Err(e) = checkpoint.save(rig) {
+                    side_error.get_or_insert(e);
+                }
+                last_saved = Instant::now();
             }
         }
     });
     bar.finish_and_clear();
     let (result, sim) = run?;
-    if let Some(e) = picture_error {
+    if let Some(e) = side_error {
         return Err(e);
     }
+    checkpoint.remove()?;
     print_cut(&result);
     let mut summary = cut_summary(&result);
     summary["wall_time_s"] = started.elapsed().as_secs_f64().into();
@@ -546,6 +584,97 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     std::fs::write(&state, sim.to_bytes()).map_err(|e| Error::io(&state, e))?;
     print_written(&args.out, started);
     Ok(())
+}
+
+/// What makes a cut the same cut: a checkpoint is resumed only under the same identity.
+fn cut_identity(args: &CutArgs, material: &Material, params: &LcmParams) -> serde_json::Value {
+    let mut lcm = params.clone();
+    lcm.sim.threads = 0;
+    serde_json::json!({
+        "material": material,
+        "lcm": lcm,
+        "seed": args.lcm.run.seed,
+        "block_width_mm": args.lcm.block_width_mm,
+        "block_height_mm": args.lcm.block_height_mm,
+    })
+}
+
+/// A cut's saved state (`checkpoint.bin`, the rig's bytes) and what it was a cut of
+/// (`checkpoint.json`).
+struct Checkpoint {
+    state: PathBuf,
+    identity_path: PathBuf,
+    identity: serde_json::Value,
+}
+
+impl Checkpoint {
+    fn new(out: &Path, identity: serde_json::Value) -> Self {
+        Checkpoint {
+            state: out.join("checkpoint.bin"),
+            identity_path: out.join("checkpoint.json"),
+            identity,
+        }
+    }
+
+    /// Writes both files through temporary names, so a stop while saving leaves the last
+    /// complete checkpoint.
+    fn save(&self, rig: &rockcut::rig::CuttingRig) -> Result<(), Error> {
+        for (path, bytes) in [
+            (&self.identity_path, to_json(&self.identity).into_bytes()),
+            (&self.state, rig.to_bytes()),
+        ] {
+            let partial = path.with_extension("partial");
+            std::fs::write(&partial, bytes).map_err(|e| Error::io(&partial, e))?;
+            std::fs::rename(&partial, path).map_err(|e| Error::io(path, e))?;
+        }
+        Ok(())
+    }
+
+    fn load(&self, threads: usize) -> Result<rockcut::rig::CuttingRig, Error> {
+        if !(self.state.exists() && self.identity_path.exists()) {
+            return Err(Error::invalid(
+                "--resume",
+                self.state.display(),
+                "an --out folder holding checkpoint.bin and checkpoint.json of a cut stopped \
+                 part-way (none there: a finished cut removes them)",
+            ));
+        }
+        let read = |path: &Path| std::fs::read(path).map_err(|e| Error::io(path, e));
+        let saved: serde_json::Value = serde_json::from_slice(&read(&self.identity_path)?)
+            .map_err(|e| Error::Parse {
+                what: self.identity_path.display().to_string(),
+                detail: e.to_string(),
+            })?;
+        let differing: Vec<String> = self
+            .identity
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(key, value)| saved.get(key.as_str()) != Some(value))
+            .map(|(key, _)| key.clone())
+            .collect();
+        if !differing.is_empty() {
+            return Err(Error::invalid(
+                "--resume",
+                self.state.display(),
+                &format!(
+                    "a checkpoint of this cut; it was made with another {} (see {})",
+                    differing.join(", "),
+                    self.identity_path.display()
+                ),
+            ));
+        }
+        rockcut::rig::CuttingRig::from_bytes(&read(&self.state)?, threads)
+    }
+
+    fn remove(&self) -> Result<(), Error> {
+        for path in [&self.state, &self.identity_path] {
+            if path.exists() {
+                std::fs::remove_file(path).map_err(|e| Error::io(path, e))?;
+            }
+        }
+        Ok(())
+    }
 }
 
 fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
@@ -952,6 +1081,8 @@ fn write_check_outputs(
             "force_n_per_m",
             "indirect_tensile_stress_pa",
             "broken_bonds",
+            "crack_energy_j_per_m",
+            "damping_j_per_m",
         ],
         m.bts.curve.iter().map(|q| {
             vec![
@@ -959,6 +1090,8 @@ fn write_check_outputs(
                 q.force_n_per_m,
                 q.indirect_tensile_stress_pa,
                 q.broken_bonds as f64,
+                q.crack_energy_j_per_m,
+                q.damping_j_per_m,
             ]
         }),
     )?;

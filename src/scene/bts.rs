@@ -26,6 +26,10 @@ pub struct BtsPoint {
     /// `2F / (π D L)` (Pa).
     pub indirect_tensile_stress_pa: Real,
     pub broken_bonds: usize,
+    /// Crack energy `Uc = Ut − Us` of Eq. 2 (J per m depth): the curve `G_IC` is fitted to.
+    pub crack_energy_j_per_m: Real,
+    /// Of that, dissipated by local damping so far (J per m depth).
+    pub damping_j_per_m: Real,
 }
 
 /// What a BTS run measured.
@@ -80,6 +84,8 @@ pub fn run_bts(
                 indirect_tensile_stress_pa: 2.0 * record.force_n_per_m
                     / (PI * diameter_m * DEPTH_M),
                 broken_bonds: sim.breaks.len(),
+                crack_energy_j_per_m: sim.ledger.boundary_work - sim.ledger.strain,
+                damping_j_per_m: sim.ledger.damping,
             };
             on_point(&point);
             curve.push(point);

@@ -226,6 +226,9 @@ pub enum LcmEvent<'a> {
     Point(usize, &'a ForcePoint),
     /// Pass `0` or `1` has ended (its cutter removed); the state and what has come loose so far.
     PassDone(usize, &'a Simulation, &'a Debris),
+    /// The whole cut so far, every `checkpoint_every_steps` steps of [`continue_lcm`]: what a
+    /// caller saves (`CuttingRig::to_bytes`) to resume a long cut later.
+    Checkpoint(&'a CuttingRig),
 }
 
 /// Runs both passes on a rectangular block specimen (top surface at y = 0, x from 0 to its
@@ -237,10 +240,50 @@ pub fn run_lcm(
     params: &LcmParams,
     on_event: &mut dyn FnMut(LcmEvent),
 ) -> Result<(LcmResult, Simulation)> {
-    let mut rig = CuttingRig::new(material, specimen, params)?;
-    let (x1, x2) = params.pass_positions(rig.block_width_m());
-    for (k, x) in [x1, x2].into_iter().enumerate() {
-        rig.run_pass(x, &params.pass(), &mut |p| on_event(LcmEvent::Point(k, p)))?;
+    let rig = CuttingRig::new(material, specimen, params)?;
+    continue_lcm(rig, params, u64::MAX, on_event)
+}
+
+/// Runs or finishes the cut of `rig`, new or restored from a checkpoint, with a
+/// [`LcmEvent::Checkpoint`] every `checkpoint_every_steps` steps. A resumed cut gives the same
+/// numbers, to the bit, as one run in one go. `params` must be the scene the rig was built
+/// from (the pass positions and profile are checked against the rig's).
+pub fn continue_lcm(
+    mut rig: CuttingRig,
+    params: &LcmParams,
+    checkpoint_every_steps: u64,
+    on_event: &mut dyn FnMut(LcmEvent),
+) -> Result<(LcmResult, Simulation)> {
+    check_range(
+        "checkpoint_every_steps",
+        checkpoint_every_steps as Real,
+        1.0,
+        Real::INFINITY,
+        "at least 1",
+    )?;
+    let positions = params.pass_positions(rig.block_width_m());
+    if rig.planned_passes() != <[Real; 2]>::from(positions) || rig.pass_profile() != params.pass() {
+        return Err(Error::invalid(
+            "lcm",
+            "another scene",
+            "the scene the cutting rig was built from (same spacing, penetration, profile)",
+        ));
+    }
+    let pass = params.pass();
+    for (k, x) in <[Real; 2]>::from(positions).into_iter().enumerate() {
+        let done = rig.passes().len();
+        if done > k + 1 || (done == k + 1 && !rig.has_cutter()) {
+            continue;
+        }
+        if done == k {
+            pass.validate()?;
+            rig.set_lateral_position(x)?;
+        }
+        while !rig.continue_pass(&pass, checkpoint_every_steps, &mut |p| {
+            on_event(LcmEvent::Point(k, p))
+        })? {
+            on_event(LcmEvent::Checkpoint(&rig));
+        }
         rig.end_pass();
         on_event(LcmEvent::PassDone(k, rig.simulation(), rig.debris()));
     }
