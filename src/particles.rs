@@ -22,7 +22,9 @@ pub struct Particles {
     /// Moment of inertia about the centre (kg·m² per m depth).
     pub inertia: Vec<Real>,
     /// Particles whose velocity and spin are prescribed (they move but are not pushed):
-    /// kinematic drivers, and later the frozen far field.
+    /// kinematic drivers, and the frozen far field (held at zero velocity). A particle held at
+    /// rest stays where it is: the contacts between two of them are not computed again (their
+    /// forces cannot change), so move one only by giving it a velocity.
     pub fixed: Vec<bool>,
 }
 
@@ -53,6 +55,12 @@ impl Particles {
 
     pub fn len(&self) -> usize {
         self.pos.len()
+    }
+
+    /// Prescribed motion at zero velocity and spin: the particle does not move this step.
+    #[inline]
+    pub fn held_at_rest(&self, i: usize) -> bool {
+        self.fixed[i] && self.vel[i] == Vec2::zeros() && self.spin[i] == 0.0
     }
 
     pub fn is_empty(&self) -> bool {

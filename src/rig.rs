@@ -196,7 +196,11 @@ impl CuttingRig {
             Wall::new("left", Vec2::new(lo.x, hi.y), lo, kn, ks, mu),
         ];
         let fixed_walls = fixed.len();
-        let sim = specimen.simulation(material, fixed, params.sim.clone())?;
+        let mut sim = specimen.simulation(material, fixed, params.sim.clone())?;
+        let p = &mut sim.particles;
+        for (held, c) in p.fixed.iter_mut().zip(&p.pos) {
+            *held |= params.frozen(c.x, c.y, width_m);
+        }
         let anchored = anchored_particles(&sim, material);
         let mut rig = CuttingRig {
             tool: Tool {

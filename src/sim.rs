@@ -111,6 +111,77 @@ struct PairForce {
     shear: Real,
 }
 
+/// What a pair of particles held at rest keeps from the step that last computed it (apart
+/// from `PairForce`, which the force sums read).
+#[derive(Debug, Clone, Copy, Default)]
+struct PairMemo {
+    strain_energy: Real,
+    /// Both particles held at rest and the bond did not break: while they stay at rest the
+    /// next step would compute exactly this again (the frozen far field), so it is reused.
+    at_rest: bool,
+}
+
+/// What one step's pair-force chunks share.
+struct PairContext<'a> {
+    particles: &'a Particles,
+    law: ContactLaw,
+    dt: Real,
+    step: u64,
+    time_s: Real,
+    /// The memos are from the previous step, for the same contact list.
+    reuse: bool,
+}
+
+impl PairContext<'_> {
+    /// Forces of one chunk of contacts; `HELD`: some particles are held in place, so pairs of
+    /// two at rest reuse their memo and every pair keeps one.
+    fn chunk<const HELD: bool>(
+        &self,
+        contacts: &mut [Contact],
+        out: &mut [PairForce],
+        memos: &mut [PairMemo],
+    ) -> ContactSums {
+        let p = self.particles;
+        let mut sums = ContactSums::default();
+        for ((c, f), memo) in contacts.iter_mut().zip(out.iter_mut()).zip(memos) {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let at_rest = HELD && p.held_at_rest(i) && p.held_at_rest(j);
+            if at_rest && self.reuse && memo.at_rest {
+                sums.strain += memo.strain_energy;
+                continue;
+            }
+            let (ri, rj) = (p.radius[i], p.radius[j]);
+            let mut kin = pair_kinematics(
+                p.pos[i], p.pos[j], ri, rj, p.vel[i], p.vel[j], p.spin[i], p.spin[j],
+            );
+            kin.overlap -= c.rest_overlap;
+            let o = update_contact(&self.law, &mut c.shear_force, &mut c.bond, &kin, self.dt);
+            *f = PairForce {
+                on_j: kin.normal * o.normal_force + perp(kin.normal) * o.shear_force,
+                shear: o.shear_force,
+            };
+            if HELD {
+                *memo = PairMemo {
+                    strain_energy: o.strain_energy,
+                    at_rest: at_rest && o.broke.is_none(),
+                };
+            }
+            add_energies(&mut sums, &o);
+            if let Some(mode) = o.broke {
+                sums.breaks.push(BondBreak {
+                    step: self.step,
+                    time_s: self.time_s,
+                    position: p.pos[i] + kin.normal * (ri - 0.5 * kin.overlap),
+                    mode,
+                    i: c.i,
+                    j: c.j,
+                });
+            }
+        }
+        sums
+    }
+}
+
 /// Force and moment a wall applies to one particle at the current step.
 #[derive(Debug, Clone, Copy, Default)]
 struct WallForce {
@@ -148,6 +219,9 @@ struct Derived {
     incidence: Incidence,
     wall_incidence: Incidence,
     pair_forces: Vec<PairForce>,
+    pair_memos: Vec<PairMemo>,
+    /// `pair_forces` and `pair_memos` hold the last step's values for the current contacts.
+    pair_forces_fresh: bool,
     wall_forces: Vec<WallForce>,
     /// Total force on each wall, reused every step.
     wall_totals: Vec<Vec2>,
@@ -453,6 +527,7 @@ impl Simulation {
     /// Installs a stress-free contact bond at every unbonded particle pair in contact
     /// (overlap > 0). Returns the number of bonds installed.
     pub fn bond_contacts(&mut self) -> usize {
+        self.derived.pair_forces_fresh = false;
         let mut n = 0;
         for k in 0..self.contacts.len() {
             let c = self.contacts[k];
@@ -607,44 +682,34 @@ impl Simulation {
     /// Particle–particle contact forces, in parallel over fixed chunks of the contact list.
     fn compute_pair_forces(&mut self, dt: Real) -> ContactSums {
         let p = &self.particles;
-        let law = self.law;
-        let (step, time) = (self.step, self.time_s);
-        self.derived
-            .pair_forces
-            .resize(self.contacts.len(), PairForce::default());
+        let ctx = PairContext {
+            particles: p,
+            law: self.law,
+            dt,
+            step: self.step,
+            time_s: self.time_s,
+            reuse: self.derived.pair_forces_fresh,
+        };
+        let n = self.contacts.len();
+        self.derived.pair_forces.resize(n, PairForce::default());
+        self.derived.pair_memos.resize(n, PairMemo::default());
+        // Without particles held in place the memos are neither read nor kept: the loop is
+        // compiled twice so the common case pays nothing for the frozen far field.
+        let any_held = p.fixed.iter().any(|&f| f);
         let chunks: Vec<ContactSums> = self
             .contacts
             .par_chunks_mut(CHUNK)
             .zip(self.derived.pair_forces.par_chunks_mut(CHUNK))
-            .map(|(contacts, out)| {
-                let mut sums = ContactSums::default();
-                for (c, f) in contacts.iter_mut().zip(out.iter_mut()) {
-                    let (i, j) = (c.i as usize, c.j as usize);
-                    let (ri, rj) = (p.radius[i], p.radius[j]);
-                    let mut kin = pair_kinematics(
-                        p.pos[i], p.pos[j], ri, rj, p.vel[i], p.vel[j], p.spin[i], p.spin[j],
-                    );
-                    kin.overlap -= c.rest_overlap;
-                    let o = update_contact(&law, &mut c.shear_force, &mut c.bond, &kin, dt);
-                    *f = PairForce {
-                        on_j: kin.normal * o.normal_force + perp(kin.normal) * o.shear_force,
-                        shear: o.shear_force,
-                    };
-                    add_energies(&mut sums, &o);
-                    if let Some(mode) = o.broke {
-                        sums.breaks.push(BondBreak {
-                            step,
-                            time_s: time,
-                            position: p.pos[i] + kin.normal * (ri - 0.5 * kin.overlap),
-                            mode,
-                            i: c.i,
-                            j: c.j,
-                        });
-                    }
+            .zip(self.derived.pair_memos.par_chunks_mut(CHUNK))
+            .map(|((contacts, out), memos)| {
+                if any_held {
+                    ctx.chunk::<true>(contacts, out, memos)
+                } else {
+                    ctx.chunk::<false>(contacts, out, memos)
                 }
-                sums
             })
             .collect();
+        self.derived.pair_forces_fresh = any_held;
         let mut total = ContactSums::default();
         for c in chunks {
             total.strain += c.strain;
@@ -711,6 +776,12 @@ impl Simulation {
                 let base = chunk * CHUNK;
                 for k in 0..pos.len() {
                     let id = base + k;
+                    if fixed[id] && vel[k] == Vec2::zeros() && spin[k] == 0.0 {
+                        // Held at rest: no force moves it, no work, no kinetic energy.
+                        sums.max_drift =
+                            sums.max_drift.max((pos[k] - reference[id]).norm_squared());
+                        continue;
+                    }
                     let mut f = Vec2::zeros();
                     let mut shear = 0.0;
                     for &e in incidence.of(id) {
@@ -889,6 +960,7 @@ impl Simulation {
 
     fn rebuild_incidence(&mut self) {
         let n = self.particles.len();
+        self.derived.pair_forces_fresh = false;
         self.derived.min_radius = self
             .particles
             .radius

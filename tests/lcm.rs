@@ -111,6 +111,72 @@ fn a_cut_resumed_from_a_checkpoint_is_the_cut_run_in_one_go() {
     );
 }
 
+/// The frozen far field: its particles never move, the energy balance still closes, and
+/// reusing the forces between two held particles is exact — the cut equals one whose forces
+/// are all recomputed (a rig restored from bytes every 200 steps recomputes them).
+#[test]
+fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() {
+    let (material, block) = (coarse_basalt(), coarse_block());
+    let frozen = LcmParams {
+        freeze_beyond_m: Some(0.011),
+        freeze_below_m: None,
+        ..params(1)
+    };
+    let (whole, sim) = run_lcm(&material, block, &frozen, &mut |_| {}).unwrap();
+    let width = 0.08;
+    let held: Vec<usize> = (0..block.positions.len())
+        .filter(|&i| frozen.frozen(block.positions[i].x, block.positions[i].y, width))
+        .collect();
+    assert!(
+        held.len() > block.positions.len() / 10,
+        "{} held",
+        held.len()
+    );
+    for &i in &held {
+        assert_eq!(
+            sim.particles.pos[i], block.positions[i],
+            "held particle {i} moved"
+        );
+    }
+    assert!(
+        whole.energy_balance_error < 0.01,
+        "{}",
+        whole.energy_balance_error
+    );
+    let full = run(1);
+    println!(
+        "frozen far field: {} of {} particles held; work {:.1} J/m against {:.1} unfrozen",
+        held.len(),
+        block.positions.len(),
+        whole.total_work_j_per_m,
+        full.total_work_j_per_m
+    );
+
+    let mut rig = CuttingRig::new(&material, block, &frozen).unwrap();
+    let pass = frozen.pass();
+    let [x1, x2] = rig.planned_passes();
+    for x in [x1, x2] {
+        rig.set_lateral_position(x).unwrap();
+        loop {
+            rig = CuttingRig::from_bytes(&rig.to_bytes(), 1).unwrap();
+            if rig.continue_pass(&pass, 200, &mut |_| {}).unwrap() {
+                break;
+            }
+        }
+        rig.end_pass();
+    }
+    eprintln!(
+        "STRAIN {} {}",
+        rig.simulation().ledger.strain,
+        whole.energy.strain
+    );
+    assert_eq!(rig.passes(), whole.passes);
+    assert_eq!(
+        rig.simulation().ledger.strain.to_bits(),
+        whole.energy.strain.to_bits()
+    );
+}
+
 #[test]
 fn bad_scene_values_are_rejected_before_running() {
     let material = coarse_basalt();
@@ -169,5 +235,19 @@ fn bad_scene_values_are_rejected_before_running() {
             ..params(1)
         },
         "rate_scale",
+    );
+    check(
+        LcmParams {
+            freeze_beyond_m: Some(0.002),
+            ..params(1)
+        },
+        "freeze_beyond_m",
+    );
+    check(
+        LcmParams {
+            freeze_below_m: Some(0.001),
+            ..params(1)
+        },
+        "freeze_below_m",
     );
 }

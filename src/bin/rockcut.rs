@@ -107,6 +107,13 @@ struct LcmArgs {
     /// Smallest main chip as a fraction of p·s, the ridge between the grooves (0 to 1).
     #[arg(long, default_value_t = 0.1)]
     main_chip_min_ridge_fraction: f64,
+    /// Frozen far field (a speed knob; its accuracy cost is in docs/performance.md): hold in
+    /// place the particles more than this far (mm) sideways outside the passes.
+    #[arg(long)]
+    freeze_beyond_mm: Option<f64>,
+    /// Frozen far field: hold in place the particles more than this deep (mm) below the top.
+    #[arg(long)]
+    freeze_below_mm: Option<f64>,
     #[command(flatten)]
     run: RunArgs,
 }
@@ -147,6 +154,8 @@ impl LcmArgs {
             },
             rate_scale: self.rate_scale,
             main_chip_min_ridge_fraction: self.main_chip_min_ridge_fraction,
+            freeze_beyond_m: self.freeze_beyond_mm.map(|d| d * 1e-3),
+            freeze_below_m: self.freeze_below_mm.map(|d| d * 1e-3),
             ..LcmParams::default()
         };
         p.sim.threads = self.threads();

@@ -45,6 +45,11 @@ pub struct LcmParams {
     /// bonds touching a particle that lost more than the fraction f of its bonds (crushed zone,
     /// crack faces) do not connect, so a slab hanging on crushed material counts as detached.
     pub chip_damage_threshold: Option<Real>,
+    /// Frozen far field, a speed knob (its cost: docs/performance.md): particles whose centre
+    /// lies farther than this sideways from the nearer pass are held in place (m). None: none.
+    pub freeze_beyond_m: Option<Real>,
+    /// Likewise the particles whose centre lies deeper than this below the top (m).
+    pub freeze_below_m: Option<Real>,
     pub sim: SimConfig,
 }
 
@@ -63,6 +68,8 @@ impl Default for LcmParams {
             main_chip_min_particles: 10,
             main_chip_min_ridge_fraction: 0.1,
             chip_damage_threshold: None,
+            freeze_beyond_m: None,
+            freeze_below_m: None,
             sim: SimConfig::default(),
         }
     }
@@ -140,7 +147,35 @@ impl LcmParams {
         if self.record_every_steps == 0 {
             return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
         }
+        if let Some(d) = self.freeze_beyond_m {
+            check_range(
+                "freeze_beyond_m",
+                d,
+                half,
+                block_width_m,
+                &format!("the cutter's half width ({half:.4} m) to the block width"),
+            )?;
+        }
+        if let Some(d) = self.freeze_below_m {
+            let reach = self.tool_height_m();
+            check_range(
+                "freeze_below_m",
+                d,
+                reach,
+                block_height_m,
+                &format!("the cutter's flank height ({reach:.4} m) to the block height"),
+            )?;
+        }
         self.sim.validate()
+    }
+
+    /// Whether a particle centred at `(x, y)` (y ≤ 0 in the block) is in the frozen far field:
+    /// outside the passes by more than `freeze_beyond_m`, or deeper than `freeze_below_m`.
+    pub fn frozen(&self, x: Real, y: Real, block_width_m: Real) -> bool {
+        let (x1, x2) = self.pass_positions(block_width_m);
+        let sideways = (x1 - x).max(x - x2).max(0.0);
+        self.freeze_beyond_m.is_some_and(|d| sideways > d)
+            || self.freeze_below_m.is_some_and(|d| -y > d)
     }
 
     /// The depth profile of one pass.
