@@ -2,13 +2,18 @@
 # Benchmark and reproduction run: the paper's Table 2 at its resolution (grain scale 1,
 # ~23,400 disks), two single-threaded cases at a time on the machine's two cores.
 #
-#   benches/table2.sh [rate-scale]        (default 12.5; writes results/table2-r<R>/)
+#   benches/table2.sh [rate-scale] [extra rockcut-cut flags]
+#                                  (default 12.5; writes results/table2-r<R>/)
 #
 # Each case writes cut.json (with wall_time_s and steps), the force curves, the pictures and
-# final_state.bin. Particle-steps per second = particles × steps / wall_time_s.
+# final_state.bin. Particle-steps per second = particles × steps / wall_time_s. Cases save a
+# checkpoint every 10 minutes: run the script again after a stop and each unfinished case goes
+# on from its checkpoint (rate scale 1 takes hours per case). wall_time_s is then the last
+# leg's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-12.5}
+extra=("${@:2}")
 cargo build --release --quiet
 bin=target/release/rockcut
 out=results/table2-r$R
@@ -16,9 +21,11 @@ mkdir -p "$out"
 run() { # penetration-mm spacing-mm
   local dir=$out/p$1-s$2
   [[ -f $dir/cut.json ]] && return
-  rm -rf "$dir"
+  local resume=()
+  [[ -f $dir/checkpoint.bin ]] && resume=(--resume)
   "$bin" cut --grain-scale 1 --rate-scale "$R" --threads 1 --penetration-mm "$1" \
-    --spacing-mm "$2" --specimen-cache specimens --out "$dir" > "$dir.log" 2>&1
+    --spacing-mm "$2" --specimen-cache specimens --out "$dir" "${extra[@]}" "${resume[@]}" \
+    >> "$dir.log" 2>&1
 }
 # The block is generated once (by the first case) and then read from specimens/.
 run 4 40
