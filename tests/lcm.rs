@@ -177,6 +177,38 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
     );
 }
 
+/// Mass scaling is the loading-rate scale by another name (no law here depends on a rate):
+/// masses × 4 at rate scale 100 make the same cut as true masses at 200 — the same steps,
+/// forces and work to the bit, on a time axis twice as long (×4 and ×2 are exact in binary).
+#[test]
+fn mass_scaling_by_four_is_the_rate_scale_doubled() {
+    let (material, block) = (coarse_basalt(), coarse_block());
+    let heavy = rockcut::Material {
+        density_kg_per_m3: 4.0 * material.density_kg_per_m3,
+        ..material.clone()
+    };
+    let slow = LcmParams {
+        rate_scale: 100.0,
+        ..params(1)
+    };
+    let (scaled, _) = run_lcm(&heavy, block, &slow, &mut |_| {}).unwrap();
+    let reference = run(1);
+    assert_eq!(scaled.steps, reference.steps);
+    assert_eq!(scaled.timestep_s, 2.0 * reference.timestep_s);
+    assert_eq!(scaled.total_work_j_per_m, reference.total_work_j_per_m);
+    assert_eq!(scaled.chip_area_m2, reference.chip_area_m2);
+    for (a, b) in scaled.passes.iter().zip(&reference.passes) {
+        assert_eq!(a.work_j_per_m, b.work_j_per_m);
+        let forces = |p: &rockcut::scene::lcm::PassResult| -> Vec<(f64, f64)> {
+            p.curve
+                .iter()
+                .map(|q| (q.penetration_m, q.normal_force_n_per_m))
+                .collect()
+        };
+        assert_eq!(forces(a), forces(b));
+    }
+}
+
 #[test]
 fn bad_scene_values_are_rejected_before_running() {
     let material = coarse_basalt();
