@@ -9,7 +9,8 @@
 # final_state.bin. Particle-steps per second = particles × steps / wall_time_s. Cases save a
 # checkpoint every 10 minutes: run the script again after a stop and each unfinished case goes
 # on from its checkpoint (rate scale 1 takes hours per case). wall_time_s is then the last
-# leg's.
+# leg's. A finished case is skipped whatever the extra flags: give another run its own rate
+# scale folder, or move results/table2-r<R>/ away first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-12.5}

@@ -23,8 +23,9 @@ pub struct Particles {
     pub inertia: Vec<Real>,
     /// Particles whose velocity and spin are prescribed (they move but are not pushed):
     /// kinematic drivers, and the frozen far field (held at zero velocity). A particle held at
-    /// rest stays where it is: the contacts between two of them are not computed again (their
-    /// forces cannot change), so move one only by giving it a velocity.
+    /// rest stays as it is: the contacts between two of them are not computed again (their
+    /// forces cannot change), so move one only by giving it a velocity, and do not change its
+    /// position or radius by hand.
     pub fixed: Vec<bool>,
 }
 

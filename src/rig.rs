@@ -263,10 +263,28 @@ impl CuttingRig {
                 ),
             ));
         }
+        if self.held_particle_within_reach(x_m, half) {
+            return Err(Error::invalid(
+                "lateral_position_m",
+                x_m,
+                "a position where the cutter cannot reach the frozen far field (the scene's \
+                 freeze_beyond_m / freeze_below_m hold those particles in place)",
+            ));
+        }
         self.end_pass();
         self.place_cutter(x_m)?;
         self.update_debris();
         Ok(())
+    }
+
+    /// Whether a particle held in place lies where a cutter at `x` (reaching `half` to each
+    /// side, its tip down to the deepest penetration allowed) could touch it.
+    fn held_particle_within_reach(&self, x: Real, half: Real) -> bool {
+        let p = &self.sim.particles;
+        (0..p.len()).any(|i| {
+            let (c, r) = (p.pos[i], p.radius[i]);
+            p.fixed[i] && (c.x - x).abs() < half + r && c.y + r > -self.max_penetration_m
+        })
     }
 
     /// Advances by `interval_s`, the tip's penetration moving linearly from where it was to
@@ -343,8 +361,9 @@ impl CuttingRig {
         Ok(self.sim.step_count() - first)
     }
 
-    /// Drives the placed cutter along `pass`'s depth profile (timed from the cutter's
-    /// placement) for at most `max_steps` steps; true once the pass is over. A long pass run in
+    /// Drives the placed cutter along `pass`'s depth profile for at most `max_steps` steps; true
+    /// once the pass is over. The profile is timed from the cutter's placement (or from the
+    /// last `run_pass`), so it continues a pass that only this method and `run_pass` drove. A long pass run in
     /// pieces, with the rig saved between them, takes the same steps as in one go.
     pub fn continue_pass(
         &mut self,

@@ -118,8 +118,8 @@ fn a_cut_resumed_from_a_checkpoint_is_the_cut_run_in_one_go() {
 fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() {
     let (material, block) = (coarse_basalt(), coarse_block());
     let frozen = LcmParams {
-        freeze_beyond_m: Some(0.011),
-        freeze_below_m: None,
+        freeze_beyond_m: Some(0.019),
+        freeze_below_m: Some(0.018),
         ..params(1)
     };
     let (whole, sim) = run_lcm(&material, block, &frozen, &mut |_| {}).unwrap();
@@ -128,7 +128,7 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
         .filter(|&i| frozen.frozen(block.positions[i].x, block.positions[i].y, width))
         .collect();
     assert!(
-        held.len() > block.positions.len() / 10,
+        held.len() > block.positions.len() / 3,
         "{} held",
         held.len()
     );
@@ -165,12 +165,13 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
         }
         rig.end_pass();
     }
-    eprintln!(
-        "STRAIN {} {}",
-        rig.simulation().ledger.strain,
-        whole.energy.strain
-    );
     assert_eq!(rig.passes(), whole.passes);
+    // A host may not put the cutter where it would push on held particles.
+    let e = rig.set_lateral_position(0.011).unwrap_err().to_string();
+    assert!(
+        e.contains("lateral_position_m") && e.contains("frozen"),
+        "{e}"
+    );
     assert_eq!(
         rig.simulation().ledger.strain.to_bits(),
         whole.energy.strain.to_bits()

@@ -504,17 +504,20 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         args.lcm.block_width_mm * 1e-3,
         args.lcm.block_height_mm * 1e-3,
     )?;
-    if !(args.checkpoint_every_min.is_finite() && args.checkpoint_every_min >= 0.0) {
+    if !(args.checkpoint_every_min.is_finite()
+        && (0.0..=MAX_CHECKPOINT_MIN).contains(&args.checkpoint_every_min))
+    {
         return Err(Error::invalid(
             "--checkpoint-every-min",
             args.checkpoint_every_min,
-            "0 (never) or more minutes",
+            &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
         ));
     }
     let checkpoint = Checkpoint::new(&args.out, cut_identity(args, &material, &params));
     let rig = if args.resume {
         checkpoint.load(params.sim.threads)?
     } else {
+        checkpoint.refuse_to_overwrite()?;
         let block = args.lcm.block(&material)?;
         rockcut::rig::CuttingRig::new(&material, &block, &params)?
     };
@@ -523,7 +526,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     let every = Duration::from_secs_f64(60.0 * args.checkpoint_every_min);
     let mut last_saved = Instant::now();
     let bar = spinner("cutting");
-    let mut side_error = None;
+    let mut picture_error = None;
     let run = continue_lcm(rig, &params, CHECKPOINT_STEPS, &mut |event| match event {
         LcmEvent::Point(k, q) => bar.set_message(format!(
             "pass {}: penetration {:.2} mm, normal force {:.1} kN/m",
@@ -536,14 +539,15 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             for ext in ["png", "svg"] {
                 let path = args.out.join(format!("after_pass_{}.{ext}", k + 1));
                 if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
-                    side_error.get_or_insert(e);
+                    picture_error.get_or_insert(e);
                 }
             }
         }
         LcmEvent::Checkpoint(rig) => {
             if !every.is_zero() && last_saved.elapsed() >= every {
+                // A checkpoint that cannot be written costs only the ability to resume.
                 if let Err(e) = checkpoint.save(rig) {
-                    side_error.get_or_insert(e);
+                    bar.suspend(|| eprintln!("warning: no checkpoint saved: {e}"));
                 }
                 last_saved = Instant::now();
             }
@@ -551,10 +555,9 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     });
     bar.finish_and_clear();
     let (result, sim) = run?;
-    if let Some(e) = side_error {
+    if let Some(e) = picture_error {
         return Err(e);
     }
-    checkpoint.remove()?;
     print_cut(&result);
     let mut summary = cut_summary(&result);
     summary["wall_time_s"] = started.elapsed().as_secs_f64().into();
@@ -591,9 +594,14 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), &sim)?;
     let state = args.out.join("final_state.bin");
     std::fs::write(&state, sim.to_bytes()).map_err(|e| Error::io(&state, e))?;
+    // Last: until every result is written the checkpoint can still finish the cut.
+    checkpoint.remove()?;
     print_written(&args.out, started);
     Ok(())
 }
+
+/// The longest checkpoint interval accepted (minutes): a week.
+const MAX_CHECKPOINT_MIN: f64 = 10_080.0;
 
 /// What makes a cut the same cut: a checkpoint is resumed only under the same identity.
 fn cut_identity(args: &CutArgs, material: &Material, params: &LcmParams) -> serde_json::Value {
@@ -606,6 +614,33 @@ fn cut_identity(args: &CutArgs, material: &Material, params: &LcmParams) -> serd
         "block_width_mm": args.lcm.block_width_mm,
         "block_height_mm": args.lcm.block_height_mm,
     })
+}
+
+/// The dotted paths of the fields in which `saved` differs from `ours` (a leaf, or a field
+/// missing from one side).
+fn differing_fields(
+    prefix: &str,
+    ours: &serde_json::Value,
+    saved: &serde_json::Value,
+    out: &mut Vec<String>,
+) {
+    match (ours.as_object(), saved.as_object()) {
+        (Some(a), Some(b)) => {
+            for key in a.keys().chain(b.keys().filter(|k| !a.contains_key(*k))) {
+                let path = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                match (a.get(key), b.get(key)) {
+                    (Some(x), Some(y)) => differing_fields(&path, x, y, out),
+                    _ => out.push(path),
+                }
+            }
+        }
+        _ if ours != saved => out.push(prefix.to_string()),
+        _ => {}
+    }
 }
 
 /// A cut's saved state (`checkpoint.bin`, the rig's bytes) and what it was a cut of
@@ -625,16 +660,36 @@ impl Checkpoint {
         }
     }
 
-    /// Writes both files through temporary names, so a stop while saving leaves the last
-    /// complete checkpoint.
+    /// Writes the state, then its identity, each through a temporary name; the old identity
+    /// goes first, so a stop while saving leaves either the last complete pair or a state
+    /// without identity, which `--resume` refuses.
     fn save(&self, rig: &rockcut::rig::CuttingRig) -> Result<(), Error> {
+        if self.identity_path.exists() {
+            std::fs::remove_file(&self.identity_path)
+                .map_err(|e| Error::io(&self.identity_path, e))?;
+        }
         for (path, bytes) in [
-            (&self.identity_path, to_json(&self.identity).into_bytes()),
             (&self.state, rig.to_bytes()),
+            (&self.identity_path, to_json(&self.identity).into_bytes()),
         ] {
-            let partial = path.with_extension("partial");
+            let mut partial = path.clone().into_os_string();
+            partial.push(".partial");
+            let partial = PathBuf::from(partial);
             std::fs::write(&partial, bytes).map_err(|e| Error::io(&partial, e))?;
             std::fs::rename(&partial, path).map_err(|e| Error::io(path, e))?;
+        }
+        Ok(())
+    }
+
+    /// A new cut must not overwrite, and at its end delete, a stopped cut's checkpoint.
+    fn refuse_to_overwrite(&self) -> Result<(), Error> {
+        if self.state.exists() {
+            return Err(Error::invalid(
+                "--out",
+                self.state.display(),
+                "a folder without a stopped cut's checkpoint: add --resume to go on with it, \
+                 or choose another --out (or delete checkpoint.bin) to start over",
+            ));
         }
         Ok(())
     }
@@ -654,14 +709,8 @@ impl Checkpoint {
                 what: self.identity_path.display().to_string(),
                 detail: e.to_string(),
             })?;
-        let differing: Vec<String> = self
-            .identity
-            .as_object()
-            .into_iter()
-            .flatten()
-            .filter(|(key, value)| saved.get(key.as_str()) != Some(value))
-            .map(|(key, _)| key.clone())
-            .collect();
+        let mut differing = Vec::new();
+        differing_fields("", &self.identity, &saved, &mut differing);
         if !differing.is_empty() {
             return Err(Error::invalid(
                 "--resume",

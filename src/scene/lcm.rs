@@ -148,12 +148,17 @@ impl LcmParams {
             return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
         }
         if let Some(d) = self.freeze_beyond_m {
+            // A tip width beyond the cutter's reach: no held grain can touch it.
+            let near = half + self.tip_width_m;
             check_range(
                 "freeze_beyond_m",
                 d,
-                half,
+                near,
                 block_width_m,
-                &format!("the cutter's half width ({half:.4} m) to the block width"),
+                &format!(
+                    "{near:.4} m (the cutter's half width and a tip width) to the block width \
+                     {block_width_m} m"
+                ),
             )?;
         }
         if let Some(d) = self.freeze_below_m {
@@ -163,7 +168,10 @@ impl LcmParams {
                 d,
                 reach,
                 block_height_m,
-                &format!("the cutter's flank height ({reach:.4} m) to the block height"),
+                &format!(
+                    "{reach:.4} m (the cutter's flank height, 2p + t) to the block height \
+                     {block_height_m} m"
+                ),
             )?;
         }
         self.sim.validate()
