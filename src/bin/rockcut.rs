@@ -515,7 +515,16 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     }
     let checkpoint = Checkpoint::new(&args.out, cut_identity(args, &material, &params));
     let rig = if args.resume {
-        checkpoint.load(params.sim.threads)?
+        let rig = checkpoint.load(params.sim.threads)?;
+        let at = rig.outputs();
+        eprintln!(
+            "resuming {}: pass {} of 2, {} steps done, simulated time {:.6} s",
+            checkpoint.state.display(),
+            at.passes.max(1),
+            at.steps,
+            at.time_s
+        );
+        rig
     } else {
         checkpoint.refuse_to_overwrite()?;
         let block = args.lcm.block(&material)?;
