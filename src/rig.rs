@@ -363,8 +363,9 @@ impl CuttingRig {
 
     /// Drives the placed cutter along `pass`'s depth profile for at most `max_steps` steps; true
     /// once the pass is over. The profile is timed from the cutter's placement (or from the
-    /// last `run_pass`), so it continues a pass that only this method and `run_pass` drove. A long pass run in
-    /// pieces, with the rig saved between them, takes the same steps as in one go.
+    /// last `run_pass`), so it continues a pass that only this method and `run_pass` drove.
+    /// A long pass run in pieces, with the rig saved between them, takes the same steps as in
+    /// one go.
     pub fn continue_pass(
         &mut self,
         pass: &Pass,

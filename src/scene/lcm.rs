@@ -297,13 +297,9 @@ pub fn continue_lcm(
     checkpoint_every_steps: u64,
     on_event: &mut dyn FnMut(LcmEvent),
 ) -> Result<(LcmResult, Simulation)> {
-    check_range(
-        "checkpoint_every_steps",
-        checkpoint_every_steps as Real,
-        1.0,
-        Real::INFINITY,
-        "at least 1",
-    )?;
+    if checkpoint_every_steps == 0 {
+        return Err(Error::invalid("checkpoint_every_steps", 0, "at least 1"));
+    }
     let positions = params.pass_positions(rig.block_width_m());
     if rig.planned_passes() != <[Real; 2]>::from(positions) || rig.pass_profile() != params.pass() {
         return Err(Error::invalid(
@@ -313,13 +309,13 @@ pub fn continue_lcm(
         ));
     }
     let pass = params.pass();
+    pass.validate()?;
     for (k, x) in <[Real; 2]>::from(positions).into_iter().enumerate() {
         let done = rig.passes().len();
         if done > k + 1 || (done == k + 1 && !rig.has_cutter()) {
             continue;
         }
         if done == k {
-            pass.validate()?;
             rig.set_lateral_position(x)?;
         }
         while !rig.continue_pass(&pass, checkpoint_every_steps, &mut |p| {
