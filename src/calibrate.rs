@@ -160,9 +160,9 @@ impl CheckSetup {
     }
 }
 
-/// Macro properties measured on one material.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MacroProperties {
+/// The macro values a target is checked against: one specimen's, or a mean over seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MacroValues {
     pub ucs_pa: Real,
     pub tensile_strength_pa: Real,
     pub youngs_modulus_pa: Real,
@@ -171,6 +171,30 @@ pub struct MacroProperties {
     /// has added it, with the UCS's E and ν.
     pub k_ic_pa_sqrt_m: Real,
     pub g_ic_j_per_m2: Real,
+}
+
+impl MacroValues {
+    fn zip_with(&self, other: &MacroValues, f: impl Fn(Real, Real) -> Real) -> MacroValues {
+        MacroValues {
+            ucs_pa: f(self.ucs_pa, other.ucs_pa),
+            tensile_strength_pa: f(self.tensile_strength_pa, other.tensile_strength_pa),
+            youngs_modulus_pa: f(self.youngs_modulus_pa, other.youngs_modulus_pa),
+            poisson_ratio: f(self.poisson_ratio, other.poisson_ratio),
+            k_ic_pa_sqrt_m: f(self.k_ic_pa_sqrt_m, other.k_ic_pa_sqrt_m),
+            g_ic_j_per_m2: f(self.g_ic_j_per_m2, other.g_ic_j_per_m2),
+        }
+    }
+
+    fn map(&self, f: impl Fn(Real) -> Real) -> MacroValues {
+        self.zip_with(self, |a, _| f(a))
+    }
+}
+
+/// Macro properties measured on one material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MacroProperties {
+    #[serde(flatten)]
+    pub values: MacroValues,
     pub ucs: UcsResult,
     pub bts: BtsResult,
     /// The stable-growth toughness test, when it was run.
@@ -181,17 +205,87 @@ impl MacroProperties {
     /// Takes K_IC and G_IC from the DCB's stable crack growth instead of the Brazilian split,
     /// if the DCB gave a fit (else they stay the BTS's, and the DCB is kept for its record).
     pub fn with_dcb(self, dcb: DcbResult) -> Self {
-        let (k_ic, g_ic) = dcb
-            .toughness
-            .map_or((self.k_ic_pa_sqrt_m, self.g_ic_j_per_m2), |t| {
-                (t.k_ic_pa_sqrt_m, t.g_ic_j_per_m2)
-            });
+        let mut values = self.values;
+        if let Some(t) = dcb.toughness {
+            values.k_ic_pa_sqrt_m = t.k_ic_pa_sqrt_m;
+            values.g_ic_j_per_m2 = t.g_ic_j_per_m2;
+        }
         MacroProperties {
-            k_ic_pa_sqrt_m: k_ic,
-            g_ic_j_per_m2: g_ic,
+            values,
             dcb: Some(dcb),
             ..self
         }
+    }
+}
+
+/// Macro values over specimens of several seeds. One specimen's σc is good to about ±10 % (the
+/// chaos of brittle failure, docs/calibration.md), so a material is judged by the mean.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeedSpread {
+    pub seeds: Vec<u64>,
+    pub mean: MacroValues,
+    pub min: MacroValues,
+    pub max: MacroValues,
+    /// Sample standard deviation (zero for one seed).
+    pub std_dev: MacroValues,
+}
+
+impl SeedSpread {
+    /// The spread of `measured`, one entry per seed.
+    pub fn of(seeds: &[u64], measured: &[MacroValues]) -> Result<Self> {
+        validate_seeds(seeds)?;
+        if seeds.len() != measured.len() {
+            return Err(Error::invalid(
+                "seeds",
+                seeds.len(),
+                &format!("one seed per measurement ({})", measured.len()),
+            ));
+        }
+        let (first, rest) = (measured[0], &measured[1..]);
+        let n = measured.len() as Real;
+        let fold =
+            |f: &dyn Fn(Real, Real) -> Real| rest.iter().fold(first, |acc, v| acc.zip_with(v, f));
+        let mean = fold(&|a, b| a + b).map(|sum| sum / n);
+        let squares = rest
+            .iter()
+            .fold(first.zip_with(&mean, deviation2), |acc, v| {
+                acc.zip_with(&v.zip_with(&mean, deviation2), |a, b| a + b)
+            });
+        Ok(SeedSpread {
+            seeds: seeds.to_vec(),
+            mean,
+            min: fold(&Real::min),
+            max: fold(&Real::max),
+            std_dev: squares.map(|s| if n > 1.0 { (s / (n - 1.0)).sqrt() } else { 0.0 }),
+        })
+    }
+}
+
+fn deviation2(a: Real, mean: Real) -> Real {
+    (a - mean).powi(2)
+}
+
+/// The most seeds one check or calibration takes.
+pub const MAX_SEEDS: usize = 32;
+
+/// A list of seeds to measure on: one to [`MAX_SEEDS`], each once.
+pub fn validate_seeds(seeds: &[u64]) -> Result<()> {
+    if seeds.is_empty() || seeds.len() > MAX_SEEDS {
+        return Err(Error::invalid(
+            "seeds",
+            format!("{} seeds", seeds.len()),
+            &format!("1 to {MAX_SEEDS} seeds"),
+        ));
+    }
+    let mut sorted = seeds.to_vec();
+    sorted.sort_unstable();
+    match sorted.windows(2).find(|w| w[0] == w[1]) {
+        Some(w) => Err(Error::invalid(
+            "seeds",
+            format!("{} twice", w[0]),
+            "each seed once",
+        )),
+        None => Ok(()),
     }
 }
 
@@ -230,12 +324,14 @@ pub fn measure(
     })?;
     Ok(Measurement {
         properties: MacroProperties {
-            ucs_pa: ucs.peak_stress_pa,
-            tensile_strength_pa: bts.tensile_strength_pa,
-            youngs_modulus_pa: ucs.youngs_modulus_pa,
-            poisson_ratio: ucs.poisson_ratio,
-            k_ic_pa_sqrt_m: toughness.k_ic_pa_sqrt_m,
-            g_ic_j_per_m2: toughness.g_ic_j_per_m2,
+            values: MacroValues {
+                ucs_pa: ucs.peak_stress_pa,
+                tensile_strength_pa: bts.tensile_strength_pa,
+                youngs_modulus_pa: ucs.youngs_modulus_pa,
+                poisson_ratio: ucs.poisson_ratio,
+                k_ic_pa_sqrt_m: toughness.k_ic_pa_sqrt_m,
+                g_ic_j_per_m2: toughness.g_ic_j_per_m2,
+            },
             ucs,
             bts,
             dcb: None,
@@ -295,7 +391,7 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    pub fn of(m: &MacroProperties, t: &MacroTargets, tol: &Tolerances) -> Self {
+    pub fn of(m: &MacroValues, t: &MacroTargets, tol: &Tolerances) -> Self {
         let within = |v: Real, target: Real, rel: Real| (v / target - 1.0).abs() <= rel;
         Verdict {
             ucs: within(m.ucs_pa, t.ucs_pa, tol.ucs),
@@ -326,17 +422,21 @@ impl Verdict {
 pub struct CalibrationRound {
     pub round: usize,
     pub material: Material,
-    pub measured: MacroProperties,
+    /// One entry per seed, in the order of the specimens.
+    pub measured: Vec<MacroProperties>,
+    /// What the verdict and the next round's step are taken from: the mean over the seeds.
+    pub spread: SeedSpread,
     pub verdict: Verdict,
 }
 
-/// Searches micro properties, starting from `start`, until the searched targets are met
-/// within half their tolerance (margin for seed scatter) or `max_rounds` is reached. Returns
-/// every round; the last one holds the best material.
+/// Searches micro properties, starting from `start`, until the searched targets are met by the
+/// mean over `specimens` (one UCS–BTS pair per seed) within half their tolerance (margin for
+/// seed scatter) or `max_rounds` is reached. Returns every round; the last one holds the best
+/// material.
 pub fn calibrate(
     start: &Material,
     targets: &MacroTargets,
-    specimens: &(Specimen, Specimen),
+    specimens: &[(Specimen, Specimen)],
     params: &UcsParams,
     max_rounds: usize,
     on_round: &mut dyn FnMut(&CalibrationRound),
@@ -345,6 +445,15 @@ pub fn calibrate(
     if max_rounds == 0 {
         return Err(Error::invalid("max_rounds", 0, "≥ 1"));
     }
+    if let Some((ucs, bts)) = specimens.iter().find(|(ucs, bts)| ucs.seed != bts.seed) {
+        return Err(Error::invalid(
+            "specimens",
+            format!("UCS seed {} with BTS seed {}", ucs.seed, bts.seed),
+            "a UCS and a BTS specimen of the same seed in each pair",
+        ));
+    }
+    let seeds: Vec<u64> = specimens.iter().map(|(ucs, _)| ucs.seed).collect();
+    validate_seeds(&seeds)?;
     let tol = Tolerances::default();
     let goal = Tolerances {
         ucs: 0.5 * tol.ucs,
@@ -356,27 +465,32 @@ pub fn calibrate(
     let mut material = start.clone();
     let mut rounds = Vec::new();
     for round in 1..=max_rounds {
-        let m = measure(&material, specimens, params, &mut |_| {})?.properties;
+        let measured = specimens
+            .iter()
+            .map(|pair| Ok(measure(&material, pair, params, &mut |_| {})?.properties))
+            .collect::<Result<Vec<_>>>()?;
+        let values: Vec<MacroValues> = measured.iter().map(|m| m.values).collect();
+        let spread = SeedSpread::of(&seeds, &values)?;
         let record = CalibrationRound {
             round,
             material: material.clone(),
-            verdict: Verdict::of(&m, targets, &tol),
-            measured: m,
+            verdict: Verdict::of(&spread.mean, targets, &tol),
+            measured,
+            spread,
         };
         on_round(&record);
-        let m = &record.measured;
-        let done = Verdict::of(m, targets, &goal).searched_met();
-        rounds.push(record.clone());
-        if done {
+        let mean = record.spread.mean;
+        rounds.push(record);
+        if Verdict::of(&mean, targets, &goal).searched_met() {
             break;
         }
-        material = rescale(&material, m, targets);
+        material = rescale(&material, &mean, targets);
     }
     Ok(rounds)
 }
 
 /// One search step: every micro property scaled by the ratio of its macro target.
-fn rescale(material: &Material, m: &MacroProperties, t: &MacroTargets) -> Material {
+fn rescale(material: &Material, m: &MacroValues, t: &MacroTargets) -> Material {
     // ν grows with kn/ks − 1 about proportionally; keep kn/ks within [1, 10].
     let excess = (material.stiffness_ratio - 1.0).max(0.05);
     let ratio = (1.0 + excess * (t.poisson_ratio / m.poisson_ratio.max(0.01))).clamp(1.0, 10.0);
@@ -392,5 +506,50 @@ fn rescale(material: &Material, m: &MacroProperties, t: &MacroTargets) -> Materi
         bond_normal_strength_n_per_m: material.bond_normal_strength_n_per_m * strength,
         bond_shear_strength_n_per_m: material.bond_shear_strength_n_per_m * strength,
         ..material.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn values(ucs_mpa: Real, nu: Real) -> MacroValues {
+        MacroValues {
+            ucs_pa: ucs_mpa * 1e6,
+            tensile_strength_pa: 6.0e6,
+            youngs_modulus_pa: 9.0e9,
+            poisson_ratio: nu,
+            k_ic_pa_sqrt_m: 1.0e6,
+            g_ic_j_per_m2: 100.0,
+        }
+    }
+
+    #[test]
+    fn the_spread_over_seeds_is_the_mean_range_and_sample_deviation() {
+        let measured = [values(28.0, 0.20), values(34.0, 0.22), values(31.0, 0.24)];
+        let s = SeedSpread::of(&[1, 2, 3], &measured).unwrap();
+        assert!((s.mean.ucs_pa - 31.0e6).abs() < 1e-6);
+        assert!((s.mean.poisson_ratio - 0.22).abs() < 1e-12);
+        assert_eq!((s.min.ucs_pa, s.max.ucs_pa), (28.0e6, 34.0e6));
+        // Sample deviation: sqrt((9 + 9 + 0) / 2) MPa.
+        assert!((s.std_dev.ucs_pa - 3.0e6).abs() < 1e-6);
+        assert!((s.std_dev.poisson_ratio - 0.02).abs() < 1e-12);
+        assert_eq!(s.std_dev.tensile_strength_pa, 0.0);
+        let one = SeedSpread::of(&[7], &measured[..1]).unwrap();
+        assert_eq!((one.mean, one.std_dev.ucs_pa), (measured[0], 0.0));
+    }
+
+    #[test]
+    fn bad_seed_lists_are_refused() {
+        let field = |r: Result<()>| match r {
+            Err(Error::InvalidInput { field, allowed, .. }) => format!("{field}: {allowed}"),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(field(validate_seeds(&[])), "seeds: 1 to 32 seeds");
+        assert_eq!(field(validate_seeds(&[1, 2, 1])), "seeds: each seed once");
+        let many: Vec<u64> = (0..33).collect();
+        assert_eq!(field(validate_seeds(&many)), "seeds: 1 to 32 seeds");
+        assert!(validate_seeds(&[3, 1, 2]).is_ok());
+        assert!(SeedSpread::of(&[1, 2], &[values(28.0, 0.2)]).is_err());
     }
 }

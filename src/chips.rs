@@ -77,6 +77,15 @@ impl Debris {
         // A fold from +0: an empty sum of floats is −0.
         self.chips.iter().fold(0.0, |a, c| a + c.area_m2)
     }
+
+    /// Orders the chips by area, largest first, then by their first particle (deterministic).
+    pub(crate) fn sort_chips(&mut self) {
+        self.chips.sort_by(|a, b| {
+            b.area_m2
+                .total_cmp(&a.area_m2)
+                .then(a.particles.first().cmp(&b.particles.first()))
+        });
+    }
 }
 
 /// Disjoint sets with union by size and path halving.
@@ -148,21 +157,23 @@ fn bonded_clusters(
 }
 
 /// Clusters of particles joined by `intact_bonds` that contain no `anchored` particle (the
-/// particles held by the fixed base). Deterministic: chips are ordered by area, then by their
-/// first particle.
+/// particles held by the fixed base), and whether each particle is still attached to the base
+/// (in none of them). Deterministic: chips are ordered by [`Debris::sort_chips`].
 pub fn find_debris(
     positions: &[Vec2],
     radii: &[Real],
     intact_bonds: impl Iterator<Item = (u32, u32)>,
     anchored: &[bool],
-) -> Debris {
+) -> (Debris, Vec<bool>) {
     let n = positions.len();
     let (mut sets, root_anchored) = bonded_clusters(n, intact_bonds, anchored);
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); n];
+    let mut attached = vec![true; n];
     for k in 0..n as u32 {
         let r = sets.find(k);
         if !root_anchored[r as usize] {
             members[r as usize].push(k);
+            attached[k as usize] = false;
         }
     }
     let area = |k: u32| PI * radii[k as usize] * radii[k as usize];
@@ -188,12 +199,8 @@ pub fn find_debris(
             neck_bonds: 0,
         });
     }
-    debris.chips.sort_by(|a, b| {
-        b.area_m2
-            .total_cmp(&a.area_m2)
-            .then(a.particles[0].cmp(&b.particles[0]))
-    });
-    debris
+    debris.sort_chips();
+    (debris, attached)
 }
 
 /// The particles that a cut of at most `max_neck_bonds` intact bonds separates from the
@@ -322,7 +329,9 @@ mod tests {
         let bonds = [(0, 1), (1, 2), (3, 4), (4, 5), (7, 8)];
         let mut anchored = vec![false; 9];
         anchored[0] = true;
-        let d = find_debris(&positions, &radii, bonds.iter().copied(), &anchored);
+        let (d, attached) = find_debris(&positions, &radii, bonds.iter().copied(), &anchored);
+        let expected: Vec<bool> = (0..9).map(|k| k < 3).collect();
+        assert_eq!(attached, expected);
         assert_eq!(d.chips.len(), 2);
         assert_eq!(d.chips[0].particles, vec![3, 4, 5]);
         assert_eq!(d.chips[1].particles, vec![7, 8]);
@@ -371,13 +380,13 @@ mod tests {
         anchored[4] = true;
         let damaged = damaged_particles(5, &intact, broken, 0.5);
         assert_eq!(damaged, vec![false, false, false, true, false]);
-        let strict = find_debris(&positions, &[0.5; 5], intact.iter().copied(), &anchored);
+        let (strict, _) = find_debris(&positions, &[0.5; 5], intact.iter().copied(), &anchored);
         assert!(strict.chips.is_empty());
         let through_sound = intact
             .iter()
             .copied()
             .filter(|&(i, j)| !damaged[i as usize] && !damaged[j as usize]);
-        let loose = find_debris(&positions, &[0.5; 5], through_sound, &anchored);
+        let (loose, _) = find_debris(&positions, &[0.5; 5], through_sound, &anchored);
         assert_eq!(loose.chips.len(), 1);
         assert_eq!(loose.chips[0].particles, vec![0, 1, 2]);
     }
@@ -435,8 +444,9 @@ mod tests {
         let bonds = [(0, 1), (1, 2), (2, 3)];
         let mut anchored = vec![false; 4];
         anchored[3] = true;
-        let d = find_debris(&positions, &[0.5; 4], bonds.iter().copied(), &anchored);
+        let (d, attached) = find_debris(&positions, &[0.5; 4], bonds.iter().copied(), &anchored);
         assert!(d.chips.is_empty());
         assert_eq!(d.fines, 0);
+        assert!(attached.iter().all(|&a| a));
     }
 }

@@ -192,7 +192,11 @@ impl CuttingRig {
         };
         params.validate(width_m, height_m)?;
         let (kn, ks, mu) = (material.kn(), material.ks(), material.friction);
-        let (lo, hi) = (Vec2::new(0.0, -height_m), Vec2::new(width_m, 0.0));
+        // The walls touch the outermost disks instead of standing where the packing's box
+        // stood: the packing leaves its boundary disks pressed into the box (at grain scale
+        // 2: 16 MN/m on the bottom, 280 J/m of strain energy), which would load the block
+        // before the cutter does and break bonds along the walls.
+        let (lo, hi) = crate::scene::bounding_box(&specimen.positions, &specimen.radii);
         let fixed = vec![
             Wall::new("bottom", lo, Vec2::new(hi.x, lo.y), kn, ks, mu),
             Wall::new("right", Vec2::new(hi.x, lo.y), hi, kn, ks, mu),
@@ -481,6 +485,12 @@ impl CuttingRig {
 
     pub fn simulation(&self) -> &Simulation {
         &self.sim
+    }
+
+    /// The particles the fixed walls held when the rig was built: the base that chips are
+    /// counted against.
+    pub fn anchored(&self) -> &[bool] {
+        &self.anchored
     }
 
     /// The simulation inside, for a caller that is done with the rig.
@@ -784,25 +794,23 @@ pub fn debris_of(
                 .is_none_or(|d| !d[i as usize] && !d[j as usize])
         })
         .collect();
-    let mut debris = find_debris(&p.pos, &p.radius, sound.iter().copied(), anchored);
+    let (mut debris, attached) = find_debris(&p.pos, &p.radius, sound.iter().copied(), anchored);
     if max_neck_bonds > 0
-        && let Some(slab) = ridge_slab(sim, anchored, &sound, pass_x_m, max_neck_bonds)
+        && let Some(slab) = ridge_slab(sim, anchored, &attached, &sound, pass_x_m, max_neck_bonds)
     {
         debris.chips.push(slab);
-        debris.chips.sort_by(|a, b| {
-            b.area_m2
-                .total_cmp(&a.area_m2)
-                .then(a.particles[0].cmp(&b.particles[0]))
-        });
+        debris.sort_chips();
     }
     debris
 }
 
 /// The ridge between the outermost passes cut off but for a neck ([`hinged_slab`]), seeded
-/// from the surface particles of the ridge's middle third. `None` with fewer than two passes.
+/// from the surface particles of the ridge's middle third that are still `attached` to the
+/// block through `bonds`. `None` with fewer than two passes.
 fn ridge_slab(
     sim: &Simulation,
     anchored: &[bool],
+    attached: &[bool],
     bonds: &[(u32, u32)],
     pass_x_m: &[Real],
     max_neck_bonds: usize,
@@ -816,7 +824,6 @@ fn ridge_slab(
     let p = &sim.particles;
     // Within two grain diameters of the top surface (y = 0), or lifted above it, and still
     // part of the block: loose pieces are chips already and must not join the slab.
-    let attached = attached_particles(p.len(), bonds.iter().copied(), anchored);
     let surface = -4.0 * sim.material.mean_radius_m();
     let seeds: Vec<u32> = (0..p.len() as u32)
         .filter(|&k| {
@@ -835,9 +842,19 @@ fn intact_bonds(sim: &Simulation) -> impl Iterator<Item = (u32, u32)> + '_ {
         .map(|c| (c.i, c.j))
 }
 
-/// The particles a finished cut's fixed walls hold (for `debris_of` on a saved state).
-pub fn anchored_by_walls(sim: &Simulation) -> Vec<bool> {
-    anchored_particles(sim, &sim.material)
+/// A saved cut's final state and the base its chips are counted against, told apart by their
+/// magic bytes: the rig's state (what `rockcut cut` writes as `final_state.bin`), or a bare
+/// simulation state (cuts saved by earlier versions, whose walls pressed on the block and so
+/// still hold the base they started with).
+pub fn saved_cut_state(bytes: &[u8]) -> Result<(Simulation, Vec<bool>)> {
+    if bytes.starts_with(STATE.magic) {
+        let rig = CuttingRig::from_bytes(bytes, 1)?;
+        let anchored = rig.anchored;
+        return Ok((rig.sim, anchored));
+    }
+    let sim = Simulation::from_bytes(bytes, 1)?;
+    let anchored = anchored_particles(&sim, &sim.material);
+    Ok((sim, anchored))
 }
 
 /// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.

@@ -73,6 +73,17 @@ fn the_crack_starts_at_the_notch_tip_and_the_energy_balance_closes() {
         "first break at {:?}, notch tip at ({tip}, {mid})",
         first.position
     );
+    // The path's record: the farthest break from the midplane, none farther.
+    let farthest = sim
+        .breaks
+        .iter()
+        .map(|b| (b.position.y - mid).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        (r.crack_max_offset_m - farthest).abs() < 0.5 * diameter,
+        "{} m recorded, {farthest} m found",
+        r.crack_max_offset_m
+    );
     // Up to it the arms were loaded elastically: the load peaks at the first break.
     let before: Vec<_> = r.curve.iter().take_while(|p| p.broken_bonds == 0).collect();
     assert!(

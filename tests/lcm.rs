@@ -122,7 +122,8 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
         freeze_below_m: Some(0.018),
         ..params(1)
     };
-    let (whole, sim) = run_lcm(&material, block, &frozen, &mut |_| {}).unwrap();
+    let (whole, rig) = run_lcm(&material, block, &frozen, &mut |_| {}).unwrap();
+    let sim = rig.simulation();
     let width = 0.08;
     let held: Vec<usize> = (0..block.positions.len())
         .filter(|&i| frozen.frozen(block.positions[i].x, block.positions[i].y, width))
@@ -295,13 +296,13 @@ fn bad_scene_values_are_rejected_before_running() {
 #[test]
 fn hinged_slabs_add_to_the_chips_without_counting_any_particle_twice() {
     let material = coarse_basalt();
-    let (result, sim) = run_lcm(&material, coarse_block(), &params(1), &mut |_| {}).unwrap();
+    let (result, rig) = run_lcm(&material, coarse_block(), &params(1), &mut |_| {}).unwrap();
     let xs: Vec<f64> = result.passes.iter().map(|p| p.x_m).collect();
-    let anchored = rockcut::rig::anchored_by_walls(&sim);
-    let strict = rockcut::rig::debris_of(&sim, &anchored, None, &xs, 0);
+    let (sim, anchored) = (rig.simulation(), rig.anchored());
+    let strict = rockcut::rig::debris_of(sim, anchored, None, &xs, 0);
     let mut previous = strict.chip_area_m2();
     for neck in [1, 2, 4, 8, 1000] {
-        let debris = rockcut::rig::debris_of(&sim, &anchored, None, &xs, neck);
+        let debris = rockcut::rig::debris_of(sim, anchored, None, &xs, neck);
         let mut seen = vec![false; sim.particles.len()];
         for p in debris.chips.iter().flat_map(|c| &c.particles) {
             assert!(
@@ -316,6 +317,16 @@ fn hinged_slabs_add_to_the_chips_without_counting_any_particle_twice() {
         previous = debris.chip_area_m2();
     }
     // The cut's own result used the default limit.
-    let default = rockcut::rig::debris_of(&sim, &anchored, None, &xs, 2);
+    let default = rockcut::rig::debris_of(sim, anchored, None, &xs, 2);
     assert_eq!(result.chip_area_m2, default.chip_area_m2());
+    // A saved rig gives `rockcut chips` the same state and base; a bare simulation state (what
+    // earlier versions saved) gives the state and a base from the walls.
+    let (saved, base) = rockcut::rig::saved_cut_state(&rig.to_bytes()).unwrap();
+    assert_eq!(base, anchored);
+    let recount = rockcut::rig::debris_of(&saved, &base, None, &xs, 2);
+    assert_eq!(recount.chip_area_m2(), result.chip_area_m2);
+    let (bare, walls_base) = rockcut::rig::saved_cut_state(&sim.to_bytes()).unwrap();
+    assert_eq!(bare.particles.pos, sim.particles.pos);
+    assert!(walls_base.iter().any(|&a| a));
+    assert!(rockcut::rig::saved_cut_state(b"RCUTRIG\0 truncated").is_err());
 }

@@ -17,13 +17,15 @@ fn rig(threads: usize) -> CuttingRig {
 }
 
 /// The elastic start of pass 1, driven along the exact disc profile and along its samples every
-/// `h` seconds joined by straight lines (as an FMU master does). The tip paths differ by at most
-/// `h²/8 · max|d''|`; the cutter's work, an integral of the force along the path, converges
-/// to the exact profile's as h shrinks. (The force at one instant does not: it carries a floor
-/// of ~1e-4 from the few bonds the block sheds along its fixed walls as it settles, whose
-/// timing the tiny path difference shifts.)
+/// `h` seconds joined by straight lines (as an FMU master does), from one segment to 128. The
+/// tip paths differ by at most `h²/8 · max|d''|`; the work, an integral of the force along the
+/// path, must stay within 0.1 % of the exact profile's at every h, the accuracy a machine
+/// model needs from the cutting work. (On this scene it stays within 1–5e-4 but does not
+/// shrink further with h: below that the block's contact network answers the paths' tiny
+/// differences chaotically. `tests/fmu.rs` holds the FMU to the tolerance derived from the
+/// path difference, which shrinks with h, on its scene.)
 #[test]
-fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
+fn sampled_driving_does_not_bias_the_work_before_the_first_break() {
     // Slow enough that the cutter does not break bonds on impact.
     let slow = LcmParams {
         rate_scale: 5.0,
@@ -42,8 +44,7 @@ fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
     let reference = exact.outputs();
     assert!(reference.work_j > 0.0, "{reference:?}");
 
-    let mut errors = Vec::new();
-    for divisions in [8, 32, 128] {
+    for divisions in [1, 8, 128] {
         let h = t_elastic / divisions as f64;
         let mut sampled = rig();
         sampled.set_lateral_position(x).unwrap();
@@ -59,13 +60,46 @@ fn sampled_driving_converges_to_the_exact_profile_before_the_first_break() {
              {:.6e} N vs {:.6e} N",
             out.work_j, reference.work_j, out.normal_force_n, reference.normal_force_n
         );
-        errors.push(error);
+        assert!(error < 1e-3, "h = {h:.3e} s: work error {error:.1e}");
     }
-    assert!(errors[0] < 1e-2, "{errors:?}");
+}
+
+/// The block starts unstressed: its fixed walls touch the outermost disks without pressing on
+/// them (the packing's box, which the disks overlap, would load the block before the cutter
+/// does and break bonds along the walls), so with no cutter nothing moves and no bond breaks;
+/// the walls still hold a base along the bottom and both sides.
+#[test]
+fn the_block_starts_at_rest_against_its_walls() {
+    let rig = rig(1);
+    let anchored = rig.anchored().to_vec();
+    let mut sim = rig.into_simulation();
+    for _ in 0..2000 {
+        sim.step().unwrap();
+    }
+    assert!(sim.breaks.is_empty(), "{} bonds broke", sim.breaks.len());
+    let (strain, kinetic) = (sim.ledger.strain, sim.ledger.kinetic);
     assert!(
-        errors[2] < errors[0] / 4.0,
-        "h / 16 should cut the work error: {errors:?}"
+        strain.abs() < 1e-9 && kinetic < 1e-9,
+        "{strain:e} J, {kinetic:e} J"
     );
+    for w in &sim.walls {
+        assert!(w.force.norm() < 1e-6, "{}: {} N", w.name, w.force.norm());
+    }
+    let p = &sim.particles;
+    let (width, depth) = (0.08, 0.035);
+    let held = |near: &dyn Fn(f64, f64) -> bool| {
+        (0..p.len())
+            .filter(|&i| anchored[i] && near(p.pos[i].x, p.pos[i].y))
+            .count()
+    };
+    let reach = 3.0 * p.radius.iter().copied().fold(0.0, f64::max);
+    for (side, count) in [
+        ("bottom", held(&|_, y| y < -depth + reach)),
+        ("left", held(&|x, _| x < reach)),
+        ("right", held(&|x, _| x > width - reach)),
+    ] {
+        assert!(count >= 10, "{count} particles held by the {side} wall");
+    }
 }
 
 #[test]

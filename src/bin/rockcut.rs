@@ -3,8 +3,8 @@
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rockcut::calibrate::{
-    CalibrationRound, CheckSetup, MacroProperties, MacroTargets, Measurement, Progress, Tolerances,
-    Verdict, calibrate, measure, measure_dcb,
+    CalibrationRound, CheckSetup, MacroProperties, MacroTargets, MacroValues, Measurement,
+    Progress, SeedSpread, Tolerances, Verdict, calibrate, measure, measure_dcb,
 };
 use rockcut::output::{csv::write_csv, picture, vtk};
 use rockcut::scene::cutter::Profile;
@@ -222,9 +222,9 @@ struct SweepArgs {
     /// Spacings to run (mm), comma-separated. Default: the paper's Table 2 for p = 4 mm.
     #[arg(long, value_delimiter = ',', default_value = "30,40,50,63.5")]
     spacings_mm: Vec<f64>,
-    /// Run the sweep on the blocks of several seeds (comma-separated; overrides --seed) and
-    /// take the optimum of the mean specific energy per spacing (`seeds.json`).
-    #[arg(long, value_delimiter = ',')]
+    /// Run the sweep on the blocks of several seeds (comma-separated, at most 32; replaces
+    /// --seed) and take the optimum of the mean specific energy per spacing (`seeds.json`).
+    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
     seeds: Vec<u64>,
     /// Output folder.
     #[arg(long, default_value = "results/sweep")]
@@ -255,8 +255,26 @@ struct TestArgs {
     /// Local damping coefficient α in [0, 1).
     #[arg(long, default_value_t = 0.7)]
     damping: f64,
+    /// Seeds to test, comma-separated (e.g. 1,2,3; at most 32): each seed's specimens are
+    /// measured and the targets are judged on the mean, as one specimen's σc is good to only
+    /// about ±10 %. Replaces --seed.
+    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
+    seeds: Vec<u64>,
     #[command(flatten)]
     run: RunArgs,
+}
+
+/// A `--seeds` list, checked (one to 32 seeds, each once).
+fn checked_seeds(seeds: &[u64]) -> Result<Vec<u64>, Error> {
+    rockcut::calibrate::validate_seeds(seeds).map_err(|e| match e {
+        Error::InvalidInput { value, allowed, .. } => Error::InvalidInput {
+            field: "--seeds".into(),
+            value,
+            allowed,
+        },
+        other => other,
+    })?;
+    Ok(seeds.to_vec())
 }
 
 /// Settings every simulating command shares.
@@ -280,12 +298,20 @@ impl RunArgs {
 }
 
 impl TestArgs {
-    fn setup(&self) -> CheckSetup {
+    /// The seeds to test: `--seeds`, or else `--seed`.
+    fn seeds(&self) -> Result<Vec<u64>, Error> {
+        if self.seeds.is_empty() {
+            return Ok(vec![self.run.seed]);
+        }
+        checked_seeds(&self.seeds)
+    }
+
+    fn setup(&self, seed: u64) -> CheckSetup {
         let mut setup = CheckSetup {
             ucs_width_m: self.ucs_width_mm * 1e-3,
             ucs_height_m: self.ucs_height_mm * 1e-3,
             bts_diameter_m: self.bts_diameter_mm * 1e-3,
-            seed: self.run.seed,
+            seed,
             ..CheckSetup::default()
         };
         if self.quick {
@@ -401,22 +427,68 @@ fn main() -> ExitCode {
 
 fn run_check(args: &CheckArgs) -> Result<(), Error> {
     let material = Material::load(&args.test.material)?;
-    let setup = args.test.setup();
+    let seeds = args.test.seeds()?;
     let targets = MacroTargets::idaho_basalt();
     let started = Instant::now();
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let mut measured = Vec::new();
+    for &seed in &seeds {
+        let out = if seeds.len() == 1 {
+            args.out.clone()
+        } else {
+            println!("seed {seed}:");
+            args.out.join(format!("seed-{seed}"))
+        };
+        measured.push(check_seed(args, &material, seed, &targets, &out)?);
+    }
+    if seeds.len() > 1 {
+        let values: Vec<MacroValues> = measured.iter().map(|m| m.values).collect();
+        let spread = SeedSpread::of(&seeds, &values)?;
+        // A seed whose DCB gave no fit keeps its BTS K_IC: say so rather than hide the mix.
+        let from_dcb: Vec<bool> = measured.iter().map(kic_from_dcb).collect();
+        let kic_source = match (from_dcb.iter().all(|&d| d), from_dcb.iter().any(|&d| d)) {
+            (true, _) => "stable crack growth in a double cantilever beam, every seed",
+            (false, true) => "MIXED: the DCB on some seeds, the Brazilian split on the others",
+            (false, false) => "the Brazilian split, every seed",
+        };
+        print_spread(&material.name, &spread, &targets, kic_source);
+        let verdict = Verdict::of(&spread.mean, &targets, &Tolerances::default());
+        let summary = serde_json::json!({
+            "material": material,
+            "targets": targets,
+            "seeds": spread,
+            "k_ic_from_dcb": from_dcb,
+            "verdict_of_mean": verdict,
+        });
+        write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
+    }
+    println!();
+    print_written(&args.out, started);
+    Ok(())
+}
+
+/// One seed's check: UCS, BTS and, if asked, the DCB, with the outputs written to `out`.
+fn check_seed(
+    args: &CheckArgs,
+    material: &Material,
+    seed: u64,
+    targets: &MacroTargets,
+    out: &Path,
+) -> Result<MacroProperties, Error> {
+    let setup = args.test.setup(seed);
     let specimens = with_spinner("generating specimens", || {
-        setup.specimens(&material, Some(&args.test.run.specimen_cache))
+        setup.specimens(material, Some(&args.test.run.specimen_cache))
     })?;
-    let mut measurement = measure_with_progress(&material, &specimens, &setup)?;
+    let mut measurement = measure_with_progress(material, &specimens, &setup)?;
     let mut dcb_sim = None;
     if args.kic_test == KicTest::Dcb {
         let specimen = with_spinner("generating the DCB specimen", || {
-            setup.dcb_specimen(&material, Some(&args.test.run.specimen_cache))
+            setup.dcb_specimen(material, Some(&args.test.run.specimen_cache))
         })?;
-        let m = &measurement.properties;
+        let m = &measurement.properties.values;
         let bar = spinner("DCB");
         let (dcb, sim) = measure_dcb(
-            &material,
+            material,
             &specimen,
             &setup,
             (m.youngs_modulus_pa, m.poisson_ratio),
@@ -440,26 +512,23 @@ fn run_check(args: &CheckArgs) -> Result<(), Error> {
         measurement.properties = measurement.properties.with_dcb(dcb);
         dcb_sim = Some(sim);
     }
-    let m = &measurement.properties;
-    print_table(&material.name, m, &targets);
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    print_table(&material.name, &measurement.properties, targets);
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     write_check_outputs(
-        &args.out,
-        &material,
+        out,
+        material,
         &setup,
         &measurement,
         dcb_sim.as_ref(),
-        &targets,
+        targets,
     )?;
-    println!();
-    print_written(&args.out, started);
-    Ok(())
+    Ok(measurement.properties)
 }
 
 fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
     refuse_overwrite(&args.output)?;
     let start = Material::load(&args.test.material)?;
-    let setup = args.test.setup();
+    let seeds = args.test.seeds()?;
     let targets = MacroTargets {
         ucs_pa: args.ucs_mpa * 1e6,
         tensile_strength_pa: args.tensile_mpa * 1e6,
@@ -469,14 +538,21 @@ fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
     };
     targets.validate()?;
     let specimens = with_spinner("generating specimens", || {
-        setup.specimens(&start, Some(&args.test.run.specimen_cache))
+        seeds
+            .iter()
+            .map(|&seed| {
+                args.test
+                    .setup(seed)
+                    .specimens(&start, Some(&args.test.run.specimen_cache))
+            })
+            .collect::<Result<Vec<_>, Error>>()
     })?;
     let spinner = spinner("calibrating: round 1");
     let rounds = calibrate(
         &start,
         &targets,
         &specimens,
-        &setup.test,
+        &args.test.setup(seeds[0]).test,
         args.rounds,
         &mut |r: &CalibrationRound| {
             spinner.suspend(|| println!("{}", round_line(r)));
@@ -494,20 +570,22 @@ fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
         name,
         ..best.material.clone()
     };
+    let mean = &best.spread.mean;
     let header = format!(
-        "# Calibrated by `rockcut calibrate` in {} rounds; last round measured:\n# σc {:.2} MPa, \
-         σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m\n",
+        "# Calibrated by `rockcut calibrate` in {} rounds; last round measured (mean of seeds \
+         {}):\n# σc {:.2} MPa, σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m\n",
         rounds.len(),
-        best.measured.ucs_pa / 1e6,
-        best.measured.tensile_strength_pa / 1e6,
-        best.measured.youngs_modulus_pa / 1e9,
-        best.measured.poisson_ratio,
-        best.measured.k_ic_pa_sqrt_m / 1e6
+        seed_list(&seeds),
+        mean.ucs_pa / 1e6,
+        mean.tensile_strength_pa / 1e6,
+        mean.youngs_modulus_pa / 1e9,
+        mean.poisson_ratio,
+        mean.k_ic_pa_sqrt_m / 1e6
     );
     write_new(&args.output, &(header + &material.to_toml()))?;
     let log = args.output.with_extension("rounds.json");
     if !log.exists() {
-        write_new(&log, &to_json(&rounds))?;
+        write_new(&log, &to_json(&without_curves(&rounds)))?;
     }
     println!("wrote {}", args.output.display());
     if !best.verdict.searched_met() {
@@ -627,7 +705,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         }
     });
     bar.finish_and_clear();
-    let (result, sim) = run?;
+    let (result, rig) = run?;
     if let Some(e) = picture_error {
         return Err(e);
     }
@@ -663,10 +741,10 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
         )?;
     }
-    vtk::write_vtp(&args.out.join("particles.vtp"), &sim)?;
-    vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), &sim)?;
+    vtk::write_vtp(&args.out.join("particles.vtp"), rig.simulation())?;
+    vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), rig.simulation())?;
     let state = args.out.join("final_state.bin");
-    std::fs::write(&state, sim.to_bytes()).map_err(|e| Error::io(&state, e))?;
+    std::fs::write(&state, rig.to_bytes()).map_err(|e| Error::io(&state, e))?;
     // Last: until every result is written the checkpoint can still finish the cut.
     checkpoint.remove()?;
     print_written(&args.out, started);
@@ -818,7 +896,7 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
             what: "cut.json".into(),
             detail: e.to_string(),
         })?;
-    let sim = rockcut::Simulation::from_bytes(&read("final_state.bin")?, 1)?;
+    let (sim, anchored) = rockcut::rig::saved_cut_state(&read("final_state.bin")?)?;
     let xs: Vec<f64> = cut["passes"]
         .as_array()
         .map(|p| p.iter().filter_map(|q| q["x_m"].as_f64()).collect())
@@ -833,7 +911,6 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
         min_ridge_fraction: args.main_chip_min_ridge_fraction,
     };
     rule.validate()?;
-    let anchored = rockcut::rig::anchored_by_walls(&sim);
     println!(
         "{}: work {work:.1} J/m, passes at {:?} m",
         args.cut_dir.display(),
@@ -899,7 +976,7 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
     let mut sweeps = Vec::new();
-    for &seed in &args.seeds {
+    for seed in checked_seeds(&args.seeds)? {
         let block = args.lcm.block_of_seed(&material, seed)?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
             run_sweep(
@@ -1062,7 +1139,7 @@ fn print_cut(r: &LcmResult) {
 
 /// A cut's result without its long lists (curves go to CSV, chip particle lists are dropped).
 fn cut_summary(r: &LcmResult) -> serde_json::Value {
-    let mut v = serde_json::to_value(r).expect("results serialize");
+    let mut v = without_curves(r);
     if let Some(obj) = v.as_object_mut() {
         obj.remove("debris");
         obj.insert(
@@ -1080,13 +1157,6 @@ fn cut_summary(r: &LcmResult) -> serde_json::Value {
                     .collect::<Vec<_>>()
             ),
         );
-        if let Some(passes) = obj.get_mut("passes").and_then(|p| p.as_array_mut()) {
-            for pass in passes {
-                if let Some(p) = pass.as_object_mut() {
-                    p.remove("curve");
-                }
-            }
-        }
     }
     v
 }
@@ -1116,79 +1186,142 @@ fn measure_with_progress(
     result
 }
 
+/// Whether K_IC came from the DCB's stable growth (else from the Brazilian split).
+fn kic_from_dcb(m: &MacroProperties) -> bool {
+    m.dcb.as_ref().is_some_and(|d| d.toughness.is_some())
+}
+
 fn print_table(name: &str, m: &MacroProperties, t: &MacroTargets) {
-    let v = Verdict::of(m, t, &Tolerances::default());
-    let mark = |ok: bool| if ok { "ok" } else { "OUT" };
+    let kic_source = if kic_from_dcb(m) {
+        "stable crack growth in a double cantilever beam"
+    } else {
+        "Brazilian split; --kic-test dcb measures stable growth"
+    };
     println!("material {name}: measured vs Table 1 (tolerance)");
-    println!(
-        "  σc    {:8.2} MPa    target {:6.2}  (±10 %)   {}",
-        m.ucs_pa / 1e6,
-        t.ucs_pa / 1e6,
-        mark(v.ucs)
-    );
-    println!(
-        "  σt    {:8.2} MPa    target {:6.2}  (±10 %)   {}",
-        m.tensile_strength_pa / 1e6,
-        t.tensile_strength_pa / 1e6,
-        mark(v.tensile_strength)
-    );
-    println!(
-        "  E     {:8.2} GPa    target {:6.2}  (±10 %)   {}",
-        m.youngs_modulus_pa / 1e9,
-        t.youngs_modulus_pa / 1e9,
-        mark(v.youngs_modulus)
-    );
-    println!(
-        "  ν     {:8.3}        target {:6.3}  (±0.05)   {}",
-        m.poisson_ratio,
-        t.poisson_ratio,
-        mark(v.poisson_ratio)
-    );
-    println!(
-        "  K_IC  {:8.3} MPa√m  target {:6.3}  (±25 %)   {}   ({})",
-        m.k_ic_pa_sqrt_m / 1e6,
-        t.k_ic_pa_sqrt_m / 1e6,
-        mark(v.k_ic),
-        if m.dcb.as_ref().is_some_and(|d| d.toughness.is_some()) {
-            "stable crack growth in a double cantilever beam"
-        } else {
-            "Brazilian split; --kic-test dcb measures stable growth"
-        }
-    );
+    print_values(&m.values, None, t, kic_source);
     if let (Some(Some(_)), Some(bts)) = (m.dcb.as_ref().map(|d| d.toughness), &m.bts.toughness) {
         println!(
-            "        {:8.3} MPa√m  by the same energy balance on the Brazilian split",
+            "  K_IC by the same energy balance on the Brazilian split: {:.3} MPa√m",
             bts.k_ic_pa_sqrt_m / 1e6
         );
     }
-    println!(
-        "  all Table 1 targets met: {}",
-        if v.all_met() { "yes" } else { "no" }
-    );
     println!(
         "  UCS {} particles, {} steps, relative energy balance error {:.1e}; BTS {} particles, {} steps",
         m.ucs.particles, m.ucs.steps, m.ucs.energy_balance_error, m.bts.particles, m.bts.steps
     );
     if let Some(d) = &m.dcb {
         println!(
-            "  DCB {} particles, {} steps, crack grown {:.1} mm ({} bonds per grain), relative \
-             energy balance error {:.1e}",
+            "  DCB {} particles, {} steps, crack grown {:.1} mm ({} bonds per grain, at most \
+             {:.1} mm off the midplane), relative energy balance error {:.1e}",
             d.particles,
             d.steps,
             1e3 * d.crack_advance_m,
             d.bonds_per_grain_of_advance
                 .map_or("–".into(), |b| format!("{b:.2}")),
+            1e3 * d.crack_max_offset_m,
             d.energy_balance_error
         );
     }
 }
 
+/// The measured-against-target lines; with `spread`, each value is a mean over seeds and
+/// its standard deviation and range follow it.
+fn print_values(m: &MacroValues, spread: Option<&SeedSpread>, t: &MacroTargets, kic_source: &str) {
+    let v = Verdict::of(m, t, &Tolerances::default());
+    let mark = |ok: bool| if ok { "ok" } else { "OUT" };
+    // One line: label, unit (value / scale), decimals, target and band, verdict, the field.
+    let line = |label: &str,
+                unit: &str,
+                scale: f64,
+                digits: usize,
+                (target, band): (f64, &str),
+                ok: bool,
+                field: fn(&MacroValues) -> f64| {
+        let range = spread.map_or(String::new(), |s| {
+            format!(
+                "   ± {:.digits$} ({:.digits$}–{:.digits$})",
+                field(&s.std_dev) / scale,
+                field(&s.min) / scale,
+                field(&s.max) / scale
+            )
+        });
+        println!(
+            "  {label}  {:8.digits$} {unit}  target {:6.digits$}  ({band})   {:<3}{range}",
+            field(m) / scale,
+            target / scale,
+            mark(ok),
+        );
+    };
+    line("σc  ", "MPa  ", 1e6, 2, (t.ucs_pa, "±10 %"), v.ucs, |m| {
+        m.ucs_pa
+    });
+    line(
+        "σt  ",
+        "MPa  ",
+        1e6,
+        2,
+        (t.tensile_strength_pa, "±10 %"),
+        v.tensile_strength,
+        |m| m.tensile_strength_pa,
+    );
+    line(
+        "E   ",
+        "GPa  ",
+        1e9,
+        2,
+        (t.youngs_modulus_pa, "±10 %"),
+        v.youngs_modulus,
+        |m| m.youngs_modulus_pa,
+    );
+    line(
+        "ν   ",
+        "     ",
+        1.0,
+        3,
+        (t.poisson_ratio, "±0.05"),
+        v.poisson_ratio,
+        |m| m.poisson_ratio,
+    );
+    line(
+        "K_IC",
+        "MPa√m",
+        1e6,
+        3,
+        (t.k_ic_pa_sqrt_m, "±25 %"),
+        v.k_ic,
+        |m| m.k_ic_pa_sqrt_m,
+    );
+    println!("  K_IC from: {kic_source}");
+    println!(
+        "  all Table 1 targets met: {}",
+        if v.all_met() { "yes" } else { "no" }
+    );
+}
+
+/// The mean over seeds against the targets.
+fn print_spread(name: &str, spread: &SeedSpread, t: &MacroTargets, kic_source: &str) {
+    println!();
+    println!(
+        "material {name}: mean over seeds {} vs Table 1 (tolerance), ± standard deviation (range)",
+        seed_list(&spread.seeds)
+    );
+    print_values(&spread.mean, Some(spread), t, kic_source);
+}
+
+fn seed_list(seeds: &[u64]) -> String {
+    seeds
+        .iter()
+        .map(u64::to_string)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 fn round_line(r: &CalibrationRound) -> String {
-    let m = &r.measured;
+    let m = &r.spread.mean;
     let mat = &r.material;
     format!(
         "round {}: Ec {:.2} GPa, kn/ks {:.2}, Tn {:.2} kN/m, Ts {:.2} kN/m -> σc {:.2} MPa, \
-         σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m{}",
+         σt {:.2} MPa, E {:.2} GPa, ν {:.3}, K_IC {:.3} MPa√m{}{}",
         r.round,
         mat.contact_modulus_pa / 1e9,
         mat.stiffness_ratio,
@@ -1199,6 +1332,11 @@ fn round_line(r: &CalibrationRound) -> String {
         m.youngs_modulus_pa / 1e9,
         m.poisson_ratio,
         m.k_ic_pa_sqrt_m / 1e6,
+        if r.spread.seeds.len() > 1 {
+            format!(" (mean of seeds {})", seed_list(&r.spread.seeds))
+        } else {
+            String::new()
+        },
         if r.verdict.searched_met() {
             "  (targets met)"
         } else {
@@ -1220,18 +1358,11 @@ fn write_check_outputs(
         "material": material,
         "setup": setup,
         "targets": targets,
-        "verdict": Verdict::of(m, targets, &Tolerances::default()),
-        "measured": {
-            "ucs_pa": m.ucs_pa,
-            "tensile_strength_pa": m.tensile_strength_pa,
-            "youngs_modulus_pa": m.youngs_modulus_pa,
-            "poisson_ratio": m.poisson_ratio,
-            "k_ic_pa_sqrt_m": m.k_ic_pa_sqrt_m,
-            "g_ic_j_per_m2": m.g_ic_j_per_m2,
-        },
-        "ucs": without_curve(&m.ucs),
-        "bts": without_curve(&m.bts),
-        "dcb": m.dcb.as_ref().map(without_curve),
+        "verdict": Verdict::of(&m.values, targets, &Tolerances::default()),
+        "measured": m.values,
+        "ucs": without_curves(&m.ucs),
+        "bts": without_curves(&m.bts),
+        "dcb": m.dcb.as_ref().map(without_curves),
     });
     write_file(&out.join("check.json"), &to_json(&summary))?;
     if let (Some(dcb), Some(sim)) = (&m.dcb, dcb_sim) {
@@ -1387,12 +1518,21 @@ fn print_written(out: &Path, started: Instant) {
     );
 }
 
-/// A result as JSON without its (long) curve, which goes to CSV.
-fn without_curve<T: serde::Serialize>(result: &T) -> serde_json::Value {
-    let mut v = serde_json::to_value(result).expect("results serialize");
-    if let Some(obj) = v.as_object_mut() {
-        obj.remove("curve");
+/// JSON without any curve, at any depth: the curves go to CSV, and a calibration log keeps the
+/// numbers, not the runs.
+fn without_curves<T: serde::Serialize>(value: &T) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(obj) => {
+                obj.remove("curve");
+                obj.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
+            _ => {}
+        }
     }
+    let mut v = serde_json::to_value(value).expect("results serialize");
+    strip(&mut v);
     v
 }
 

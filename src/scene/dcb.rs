@@ -146,6 +146,10 @@ pub struct DcbResult {
     /// Broken bonds per mean diameter of crack advance: 1 for a straight crack that breaks
     /// one bond per grain, as Eq. 3's crack area assumes. None if the crack did not advance.
     pub bonds_per_grain_of_advance: Option<Real>,
+    /// The largest distance of a break from the midplane (m). A DCB crack's path is unstable
+    /// (it tends to turn into an arm): one that strays by more than a few grains grew under
+    /// mixed loading, and its G_IC is not mode I's alone.
+    pub crack_max_offset_m: Real,
     pub broken_tension: usize,
     pub broken_shear: usize,
     pub energy: EnergyLedger,
@@ -175,7 +179,7 @@ pub fn run_dcb(
         ));
     };
     params.validate(width_m, height_m)?;
-    let (lo, hi) = bounds(specimen);
+    let (lo, hi) = super::bounding_box(&specimen.positions, &specimen.radii);
     let mid = 0.5 * (lo.y + hi.y);
     let half_slot = 0.5 * params.slot_height_m;
     let tip_x = lo.x + params.notch_length_m;
@@ -246,6 +250,11 @@ pub fn run_dcb(
         crack_advance_m: advance,
         bonds_per_grain_of_advance: (advance > 0.0)
             .then(|| sim.breaks.len() as Real * notched.mean_diameter() / advance),
+        crack_max_offset_m: sim
+            .breaks
+            .iter()
+            .map(|b| (b.position.y - mid).abs())
+            .fold(0.0, Real::max),
         broken_tension: tension,
         broken_shear: shear,
         energy: sim.ledger,
@@ -255,17 +264,6 @@ pub fn run_dcb(
         curve,
     };
     Ok((result, sim))
-}
-
-/// The corners of the specimen's bounding box (m).
-fn bounds(specimen: &Specimen) -> (Vec2, Vec2) {
-    let mut lo = Vec2::repeat(Real::INFINITY);
-    let mut hi = Vec2::repeat(Real::NEG_INFINITY);
-    for (c, r) in specimen.positions.iter().zip(&specimen.radii) {
-        lo = lo.inf(&(c - Vec2::repeat(*r)));
-        hi = hi.sup(&(c + Vec2::repeat(*r)));
-    }
-    (lo, hi)
 }
 
 /// The two loading walls, each touching its face of the slot over the loaded length, and the

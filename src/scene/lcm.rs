@@ -292,13 +292,14 @@ pub enum LcmEvent<'a> {
 
 /// Runs both passes on a rectangular block specimen (top surface at y = 0, x from 0 to its
 /// width). `on_event` sees every force point and the end of each pass (for progress display
-/// and pictures).
+/// and pictures). Returns the result and the rig in its final state (to save, or to count
+/// its chips again under another rule).
 pub fn run_lcm(
     material: &Material,
     specimen: &Specimen,
     params: &LcmParams,
     on_event: &mut dyn FnMut(LcmEvent),
-) -> Result<(LcmResult, Simulation)> {
+) -> Result<(LcmResult, CuttingRig)> {
     let rig = CuttingRig::new(material, specimen, params)?;
     continue_lcm(rig, params, u64::MAX, on_event)
 }
@@ -312,7 +313,7 @@ pub fn continue_lcm(
     params: &LcmParams,
     checkpoint_every_steps: u64,
     on_event: &mut dyn FnMut(LcmEvent),
-) -> Result<(LcmResult, Simulation)> {
+) -> Result<(LcmResult, CuttingRig)> {
     if checkpoint_every_steps == 0 {
         return Err(Error::invalid("checkpoint_every_steps", 0, "at least 1"));
     }
@@ -348,7 +349,7 @@ pub fn continue_lcm(
     let total_work: Real = passes.iter().map(|p| p.work_j_per_m).sum();
     let debris = rig.debris().clone();
     let chip_area = debris.chip_area_m2();
-    let sim = rig.into_simulation();
+    let sim = rig.simulation();
     let result = LcmResult {
         penetration_m: params.penetration_m,
         spacing_m: params.spacing_m,
@@ -373,7 +374,7 @@ pub fn continue_lcm(
         timestep_s: sim.dt(),
         passes,
     };
-    Ok((result, sim))
+    Ok((result, rig))
 }
 
 /// Particle groups for pictures: k for the k-th largest chip (from 1), 0 for everything else.

@@ -24,13 +24,7 @@ pub(crate) fn add_platens(
     material: &Material,
     overhang: Real,
 ) -> Result<Loader> {
-    let p = &sim.particles;
-    let mut lo = Vec2::repeat(Real::INFINITY);
-    let mut hi = Vec2::repeat(Real::NEG_INFINITY);
-    for (c, r) in p.pos.iter().zip(&p.radius) {
-        lo = lo.inf(&(c - Vec2::repeat(*r)));
-        hi = hi.sup(&(c + Vec2::repeat(*r)));
-    }
+    let (lo, hi) = bounding_box(&sim.particles.pos, &sim.particles.radius);
     let (x0, x1) = (lo.x - overhang, hi.x + overhang);
     let (kn, ks) = (material.kn(), material.ks());
     let bottom = sim.add_wall(Wall::new(
@@ -53,6 +47,17 @@ pub(crate) fn add_platens(
         bottom: vec![bottom],
         top: vec![top],
     })
+}
+
+/// The corners (lowest, highest) of the box that holds every disk.
+pub(crate) fn bounding_box(positions: &[Vec2], radii: &[Real]) -> (Vec2, Vec2) {
+    let mut lo = Vec2::repeat(Real::INFINITY);
+    let mut hi = Vec2::repeat(Real::NEG_INFINITY);
+    for (c, r) in positions.iter().zip(radii) {
+        lo = lo.inf(&(c - Vec2::repeat(*r)));
+        hi = hi.sup(&(c + Vec2::repeat(*r)));
+    }
+    (lo, hi)
 }
 
 /// Brings contact lists and time step up to date once a scene has added its walls, so the first

@@ -55,8 +55,7 @@ pub fn coarse_lcm(threads: usize) -> rockcut::scene::lcm::LcmParams {
 }
 
 /// The end of the elastic phase of a pass at `x`: 0.8 × the time of the first bond break under
-/// the cutter (the block also sheds a few bonds along its fixed walls as it settles; those are
-/// far away), driving `probe` along `pass`'s exact profile.
+/// the cutter, driving `probe` along `pass`'s exact profile.
 #[allow(dead_code)]
 pub fn elastic_phase_s(
     mut probe: rockcut::rig::CuttingRig,
