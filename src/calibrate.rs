@@ -266,7 +266,7 @@ fn deviation2(a: Real, mean: Real) -> Real {
 }
 
 /// The most seeds one check or calibration takes.
-pub const MAX_SEEDS: usize = 32;
+const MAX_SEEDS: usize = 32;
 
 /// A list of seeds to measure on: one to [`MAX_SEEDS`], each once.
 pub fn validate_seeds(seeds: &[u64]) -> Result<()> {

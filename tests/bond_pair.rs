@@ -77,11 +77,19 @@ fn bond_breaks_in_shear_at_ts_then_slips_at_mu_fn() {
         sim.step().unwrap();
         if let Some(b) = sim.breaks.first() {
             assert_eq!(b.mode, BreakMode::Shear);
-            // The trial force of this step reached Ts; the previous one had not.
-            let trial = before.abs() + ks * 2.0 * v * sim.dt();
-            assert!(trial >= m.bond_shear_strength_n_per_m * (1.0 - 1e-9));
+            // The trial force of this step reached Ts; the previous one had not. The estimate
+            // takes the shear increment as ks·2v·dt, which neglects that the contact normal has
+            // turned by θ ≈ 6e-3 rad when Ts is reached (the squeeze then adds 0.2 θ, about
+            // 1e-3, of an increment): it is good to 1 % of one increment, not to round-off.
+            let increment = ks * 2.0 * v * sim.dt();
+            let trial = before.abs() + increment;
+            assert!(
+                trial >= m.bond_shear_strength_n_per_m - 0.01 * increment,
+                "trial {trial} N/m, Ts {} N/m, increment {increment} N/m",
+                m.bond_shear_strength_n_per_m
+            );
             assert!(previous_shear.abs() < m.bond_shear_strength_n_per_m);
-            assert!(trial - m.bond_shear_strength_n_per_m <= ks * 2.0 * v * sim.dt() * 1.01);
+            assert!(trial - m.bond_shear_strength_n_per_m <= increment * 1.01);
             broke_at = Some(sim.step_count());
             break;
         }

@@ -4,7 +4,7 @@
 //! so high that nothing breaks, no walls, no damping, small random velocities and spins. The
 //! total energy `E = kinetic (synchronised velocities) + strain` must show no secular drift, and
 //! its oscillation must be the O((ω Δt)²) error of a second-order symplectic scheme: bounded by
-//! `(ω_max Δt)²` and four times smaller when Δt is halved. Above the critical step the run must
+//! `(ω_max Δt)²` and, in RMS, four times smaller when Δt is halved. Above the critical step the run must
 //! report `Error::Diverged`, never return non-finite numbers.
 
 mod common;
@@ -140,6 +140,15 @@ fn undamped_bonded_cluster_conserves_energy_to_second_order() {
     );
 }
 
+/// Root-mean-square deviation of the energy from its mean, relative to the mean: the size of
+/// the scheme's O((ω Δt)²) oscillation. (Its extremes, max − min, are a bound but a noisy
+/// measure of the order: over these runs their ratio moved between 2.5 and 3.6 per halving of
+/// Δt where the RMS ratio is 4.06 and 4.00.)
+fn relative_rms(e: &[f64]) -> f64 {
+    let m = mean(e);
+    (e.iter().map(|x| (x - m).powi(2)).sum::<f64>() / e.len() as f64).sqrt() / m
+}
+
 #[test]
 fn halving_the_time_step_quarters_the_energy_oscillation() {
     let (mut full, _) = cluster(undamped());
@@ -150,16 +159,17 @@ fn halving_the_time_step_quarters_the_energy_oscillation() {
     });
     assert_eq!(half.dt(), 0.5 * dt);
     // Same physical duration for both.
-    let a_full = relative_amplitude(&energy_history(&mut full, 100_000));
-    let a_half = relative_amplitude(&energy_history(&mut half, 200_000));
+    let a_full = relative_rms(&energy_history(&mut full, 100_000));
+    let a_half = relative_rms(&energy_history(&mut half, 200_000));
     let ratio = a_full / a_half;
     println!(
-        "dt {dt:.4e} s: amplitude {a_full:.4e}; dt/2: amplitude {a_half:.4e}; ratio {ratio:.3} \
+        "dt {dt:.4e} s: RMS oscillation {a_full:.4e}; dt/2: {a_half:.4e}; ratio {ratio:.3} \
          (second order: ≈ 4)"
     );
     assert!(
-        (2.5..6.0).contains(&ratio),
-        "halving Δt changed the energy oscillation by a factor {ratio:.3}, expected 2.5–6"
+        (3.0..5.5).contains(&ratio),
+        "halving Δt changed the energy oscillation by a factor {ratio:.3}, expected 3–5.5 \
+         (second order: 4; first order: 2)"
     );
 }
 
