@@ -141,9 +141,7 @@ impl CheckSetup {
             Specimen::load_or_generate(material, &bts, cache_dir)?,
         ))
     }
-}
 
-impl CheckSetup {
     /// The double cantilever beam's specimen, generated or read from `cache_dir`.
     pub fn dcb_specimen(&self, material: &Material, cache_dir: Option<&Path>) -> Result<Specimen> {
         let params = GenerationParams {
@@ -246,11 +244,9 @@ impl SeedSpread {
         let fold =
             |f: &dyn Fn(Real, Real) -> Real| rest.iter().fold(first, |acc, v| acc.zip_with(v, f));
         let mean = fold(&|a, b| a + b).map(|sum| sum / n);
-        let squares = rest
-            .iter()
-            .fold(first.zip_with(&mean, deviation2), |acc, v| {
-                acc.zip_with(&v.zip_with(&mean, deviation2), |a, b| a + b)
-            });
+        let squares = measured.iter().fold(mean.map(|_| 0.0), |acc, v| {
+            acc.zip_with(&v.zip_with(&mean, |a, m| (a - m).powi(2)), |a, b| a + b)
+        });
         Ok(SeedSpread {
             seeds: seeds.to_vec(),
             mean,
@@ -259,10 +255,6 @@ impl SeedSpread {
             std_dev: squares.map(|s| if n > 1.0 { (s / (n - 1.0)).sqrt() } else { 0.0 }),
         })
     }
-}
-
-fn deviation2(a: Real, mean: Real) -> Real {
-    (a - mean).powi(2)
 }
 
 /// The most seeds one check or calibration takes.
