@@ -100,6 +100,67 @@ fn the_crack_starts_at_the_notch_tip_and_the_energy_balance_closes() {
 }
 
 #[test]
+fn the_end_wall_holds_its_compression_while_the_slot_opens() {
+    let material = coarse_basalt();
+    let specimen = dcb_specimen();
+    let compression = 3e6;
+    let p = DcbParams {
+        end_compression_pa: compression,
+        ..params()
+    };
+    let (r, sim) = run_dcb(&material, &specimen, &p, ELASTIC, &mut |_| {}).unwrap();
+    let end = sim
+        .walls
+        .iter()
+        .find(|w| w.name == "end wall")
+        .expect("an end wall");
+    // The disks' extent across the specimen: the height the compression acts on.
+    let extent = |sign: f64| {
+        (specimen.positions.iter().zip(&specimen.radii))
+            .map(|(c, r)| sign * c.y + r)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let target = compression * (extent(1.0) + extent(-1.0));
+    let left = (specimen.positions.iter().zip(&specimen.radii))
+        .map(|(c, r)| c.x - r)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "end wall moved {:.2} µm, did {:.3} J/m; force {:.0}..{:.0} N/m against {target:.0}; \
+         {} bonds broken while compressing, {} in all",
+        1e6 * (end.a.x - left),
+        end.work,
+        r.curve
+            .iter()
+            .map(|q| q.end_force_n_per_m)
+            .fold(f64::INFINITY, f64::min),
+        r.curve
+            .iter()
+            .map(|q| q.end_force_n_per_m)
+            .fold(0.0, f64::max),
+        r.preload_broken_bonds,
+        sim.breaks.len()
+    );
+    // A compression well below σc breaks nothing on its own.
+    assert_eq!(r.preload_broken_bonds, 0);
+    // The servo holds the force at σ·h while the arms bend open and the crack grows (it lags
+    // by up to 1.5 % as the opening starts).
+    for q in &r.curve {
+        assert!(
+            (q.end_force_n_per_m - target).abs() < 0.02 * target,
+            "end force {} N/m at opening {} m, target {target}",
+            q.end_force_n_per_m,
+            q.opening_m
+        );
+    }
+    assert!(end.work > 0.0, "the end wall did no work");
+    assert!(r.energy_balance_error < 0.01, "{}", r.energy_balance_error);
+    assert!(
+        sim.breaks.len() > r.preload_broken_bonds,
+        "the crack did not start"
+    );
+}
+
+#[test]
 fn bad_dcb_values_are_rejected_before_running() {
     let material = coarse_basalt();
     let specimen = dcb_specimen();
@@ -124,6 +185,13 @@ fn bad_dcb_values_are_rejected_before_running() {
                 ..params()
             },
             "slot_height_m",
+        ),
+        (
+            DcbParams {
+                end_compression_pa: -1e6,
+                ..params()
+            },
+            "end_compression_pa",
         ),
     ] {
         let e = run_dcb(&material, &specimen, &p, ELASTIC, &mut |_| {})

@@ -340,6 +340,11 @@ struct CheckArgs {
     /// 47,700 disks and 292,000 steps: some 20 minutes on 2 cores; docs/calibration.md).
     #[arg(long, value_enum, default_value = "bts")]
     kic_test: KicTest,
+    /// Compression along the DCB's length (MPa), brought on before the slot opens and held by
+    /// a servo-controlled end wall: it keeps the crack on the midplane (docs/calibration.md).
+    /// 0 for none.
+    #[arg(long, default_value_t = 0.0)]
+    dcb_compression_mpa: f64,
     /// Output folder for JSON, CSV, pictures and VTK files.
     #[arg(long, default_value = "results/check")]
     out: PathBuf,
@@ -475,7 +480,8 @@ fn check_seed(
     targets: &MacroTargets,
     out: &Path,
 ) -> Result<MacroProperties, Error> {
-    let setup = args.test.setup(seed);
+    let mut setup = args.test.setup(seed);
+    setup.dcb.end_compression_pa = args.dcb_compression_mpa * 1e6;
     let specimens = with_spinner("generating specimens", || {
         setup.specimens(material, Some(&args.test.run.specimen_cache))
     })?;
@@ -1212,13 +1218,15 @@ fn print_table(name: &str, m: &MacroProperties, t: &MacroTargets) {
     if let Some(d) = &m.dcb {
         println!(
             "  DCB {} particles, {} steps, crack grown {:.1} mm ({} bonds per grain, at most \
-             {:.1} mm off the midplane), relative energy balance error {:.1e}",
+             {:.1} mm off the midplane), {} bonds broken under the end compression alone, \
+             relative energy balance error {:.1e}",
             d.particles,
             d.steps,
             1e3 * d.crack_advance_m,
             d.bonds_per_grain_of_advance
                 .map_or("–".into(), |b| format!("{b:.2}")),
             1e3 * d.crack_max_offset_m,
+            d.preload_broken_bonds,
             d.energy_balance_error
         );
     }
@@ -1472,6 +1480,7 @@ fn write_dcb_outputs(
             "force_n_per_m",
             "broken_bonds",
             "crack_advance_m",
+            "end_force_n_per_m",
             "crack_energy_j_per_m",
             "damping_j_per_m",
         ],
@@ -1481,6 +1490,7 @@ fn write_dcb_outputs(
                 q.force_n_per_m,
                 q.broken_bonds as f64,
                 q.crack_advance_m,
+                q.end_force_n_per_m,
                 q.crack_energy_j_per_m,
                 q.damping_j_per_m,
             ]

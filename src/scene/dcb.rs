@@ -8,6 +8,12 @@
 //! the surplus strain energy the split releases, which local damping takes
 //! (`docs/calibration.md`). A frictionless wall against the right end holds the specimen
 //! against the push of the loading walls' ends.
+//!
+//! A DCB's crack path is unstable: the arms' bending leaves a tensile stress along the crack
+//! line (a positive T-stress), and a crack that strays from the midplane turns into an arm.
+//! A compression along the specimen's length, held constant by a servo-controlled wall on its
+//! left end, makes the T-stress negative and keeps the crack on its plane; being parallel to
+//! the crack, it does no work on the mode-I opening.
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
 use super::walls_added;
@@ -42,6 +48,11 @@ pub struct DcbParams {
     /// Stop once the crack has run this far beyond the notch (m); None: until it is within
     /// half the specimen's height of the far end.
     pub max_crack_advance_m: Option<Real>,
+    /// Compression along the specimen's length (Pa), applied before the slot is opened and
+    /// held while it opens; 0 for none.
+    pub end_compression_pa: Real,
+    /// The end wall's top speed while it brings the compression on and holds it (m/s).
+    pub end_wall_speed_m_per_s: Real,
     pub sim: SimConfig,
 }
 
@@ -56,6 +67,8 @@ impl Default for DcbParams {
             record_every_steps: 200,
             max_opening_m: 0.004,
             max_crack_advance_m: Some(0.06),
+            end_compression_pa: 0.0,
+            end_wall_speed_m_per_s: 0.05,
             sim: SimConfig::default(),
         }
     }
@@ -113,6 +126,20 @@ impl DcbParams {
                 &format!("1e-6 m to the specimen width {width_m} m"),
             )?;
         }
+        check_range(
+            "end_compression_pa",
+            self.end_compression_pa,
+            0.0,
+            1e8,
+            "0 (none) to 1e8 Pa",
+        )?;
+        check_range(
+            "end_wall_speed_m_per_s",
+            self.end_wall_speed_m_per_s,
+            1e-6,
+            10.0,
+            "1e-6 to 10 m/s",
+        )?;
         if self.record_every_steps == 0 {
             return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
         }
@@ -130,6 +157,9 @@ pub struct DcbPoint {
     pub broken_bonds: usize,
     /// How far the crack has run beyond the notch (m): the farthest break near the midplane.
     pub crack_advance_m: Real,
+    /// Force of the end wall (N per m depth): the end compression times the specimen's
+    /// height while the servo holds it; 0 without.
+    pub end_force_n_per_m: Real,
     /// Crack energy `Uc = Ut − Us` of Eq. 2 (J per m depth).
     pub crack_energy_j_per_m: Real,
     /// Of that, dissipated by local damping so far (J per m depth).
@@ -150,6 +180,8 @@ pub struct DcbResult {
     /// (it tends to turn into an arm): one that strays by more than a few grains grew under
     /// mixed loading, and its G_IC is not mode I's alone.
     pub crack_max_offset_m: Real,
+    /// Bonds broken while the end compression was brought on, before the slot was opened.
+    pub preload_broken_bonds: usize,
     pub broken_tension: usize,
     pub broken_shear: usize,
     pub energy: EnergyLedger,
@@ -179,6 +211,8 @@ pub fn run_dcb(
         ));
     };
     params.validate(width_m, height_m)?;
+    check_range("youngs_modulus_pa", elastic.0, 1.0, 1e13, "1 to 1e13 Pa")?;
+    check_range("poisson_ratio", elastic.1, -0.99, 0.5, "-0.99 to 0.5")?;
     let (lo, hi) = super::bounding_box(&specimen.positions, &specimen.radii);
     let mid = 0.5 * (lo.y + hi.y);
     let half_slot = 0.5 * params.slot_height_m;
@@ -187,29 +221,43 @@ pub fn run_dcb(
         specimen.retain_particles(|c, r| !(c.x < tip_x && (c.y - mid).abs() - r < half_slot));
     let mut sim = notched.simulation(material, vec![], params.sim.clone())?;
     let (top, bottom) = add_loading_walls(&mut sim, material, lo, hi, mid, params)?;
+    let servo = (params.end_compression_pa > 0.0)
+        .then(|| EndServo::add(&mut sim, material, lo, hi, params))
+        .transpose()?;
     walls_added(&mut sim);
+    if let Some(servo) = &servo {
+        let shortening = params.end_compression_pa * width_m / elastic.0;
+        servo.bring_on(&mut sim, shortening, params.record_every_steps)?;
+    }
+    let preload_broken_bonds = sim.breaks.len();
 
     let mut curve = Vec::new();
     let mut energy = Vec::new();
-    let (mut peak, mut peak_index, mut opening) = (0.0, 0, 0.0);
+    let (mut peak, mut peak_index, mut opening, mut opening_steps) = (0.0, 0, 0.0, 0_u64);
     let speed = params.opening_speed_m_per_s;
+    let loading_work = |sim: &Simulation| sim.walls[top].work + sim.walls[bottom].work;
     loop {
-        let (opening_before, work_before) = (opening, sim.ledger.boundary_work);
+        let (opening_before, work_before) = (opening, loading_work(&sim));
         for _ in 0..params.record_every_steps {
-            let ramp = ((sim.step_count() + 1) as Real / params.ramp_steps.max(1) as Real).min(1.0);
+            opening_steps += 1;
+            let ramp = (opening_steps as Real / params.ramp_steps.max(1) as Real).min(1.0);
             sim.walls[top].velocity = Vec2::new(0.0, speed * ramp);
             sim.walls[bottom].velocity = Vec2::new(0.0, -speed * ramp);
+            if let Some(servo) = &servo {
+                servo.set_speed(&mut sim);
+            }
             sim.step()?;
             opening += 2.0 * speed * ramp * sim.dt();
         }
         // The mean force over the record: the work the walls did per unit of opening.
-        let force = (sim.ledger.boundary_work - work_before) / (opening - opening_before);
+        let force = (loading_work(&sim) - work_before) / (opening - opening_before);
         let advance = crack_tip(&sim, mid, height_m).map_or(0.0, |x| (x - tip_x).max(0.0));
         let point = DcbPoint {
             opening_m: opening,
             force_n_per_m: force,
             broken_bonds: sim.breaks.len(),
             crack_advance_m: advance,
+            end_force_n_per_m: servo.as_ref().map_or(0.0, |s| s.force(&sim)),
             crack_energy_j_per_m: sim.ledger.boundary_work - sim.ledger.strain,
             damping_j_per_m: sim.ledger.damping,
         };
@@ -221,12 +269,12 @@ pub fn run_dcb(
         }
         let near_end = tip_x + advance > hi.x - 0.5 * height_m
             || params.max_crack_advance_m.is_some_and(|a| advance >= a);
-        let unloaded = force < 0.05 * peak && sim.breaks.len() >= 20;
+        let unloaded = force < 0.05 * peak && sim.breaks.len() >= preload_broken_bonds + 20;
         if near_end || unloaded {
             break;
         }
         if opening > params.max_opening_m {
-            if sim.breaks.is_empty() {
+            if sim.breaks.len() == preload_broken_bonds {
                 return Err(Error::NoResult(format!(
                     "DCB: no bond broke before an opening of {:.3e} m (load {force:.3e} N/m)",
                     params.max_opening_m
@@ -255,6 +303,7 @@ pub fn run_dcb(
             .iter()
             .map(|b| (b.position.y - mid).abs())
             .fold(0.0, Real::max),
+        preload_broken_bonds,
         broken_tension: tension,
         broken_shear: shear,
         energy: sim.ledger,
@@ -329,6 +378,96 @@ fn add_loading_walls(
         0.0,
     ))?;
     Ok((top, bottom))
+}
+
+/// The wall on the left end that holds the specimen's length at a constant compression. Each
+/// step its speed is set from the force error, with a gain that would close half the error in
+/// one step against the disks touching it (the specimen behind them is softer, so it closes
+/// less), capped at `end_wall_speed_m_per_s`.
+struct EndServo {
+    wall: usize,
+    target_n_per_m: Real,
+    gain: Real,
+    max_speed: Real,
+}
+
+impl EndServo {
+    fn add(
+        sim: &mut Simulation,
+        material: &Material,
+        lo: Vec2,
+        hi: Vec2,
+        params: &DcbParams,
+    ) -> Result<Self> {
+        let p = &sim.particles;
+        let touching = p
+            .pos
+            .iter()
+            .zip(&p.radius)
+            .filter(|(c, r)| c.x - *r < lo.x + material.radius_min_m)
+            .count()
+            .max(1);
+        let margin = material.radius_max_m;
+        let wall = sim.add_wall(Wall::new(
+            "end wall",
+            Vec2::new(lo.x, hi.y + margin),
+            Vec2::new(lo.x, lo.y - margin),
+            material.kn(),
+            material.ks(),
+            0.0,
+        ))?;
+        Ok(EndServo {
+            wall,
+            target_n_per_m: params.end_compression_pa * (hi.y - lo.y),
+            gain: 0.5 / (touching as Real * material.kn()),
+            max_speed: params.end_wall_speed_m_per_s,
+        })
+    }
+
+    /// The compressive force the specimen exerts on the wall (N per m depth).
+    fn force(&self, sim: &Simulation) -> Real {
+        -sim.walls[self.wall].force.x
+    }
+
+    fn set_speed(&self, sim: &mut Simulation) {
+        let error = self.target_n_per_m - self.force(sim);
+        let speed = (self.gain / sim.dt() * error).clamp(-self.max_speed, self.max_speed);
+        sim.walls[self.wall].velocity = Vec2::new(speed, 0.0);
+    }
+
+    /// Brings the compression on and returns once the force has stayed within 1 % of its
+    /// target for a whole record. Fails if that takes more than twenty times as long as the
+    /// end wall needs at top speed for the elastic shortening `shortening_m`, plus 50 records.
+    fn bring_on(
+        &self,
+        sim: &mut Simulation,
+        shortening_m: Real,
+        record_every_steps: u64,
+    ) -> Result<()> {
+        let limit =
+            (20.0 * shortening_m / (self.max_speed * sim.dt())) as u64 + 50 * record_every_steps;
+        let start = sim.step_count();
+        loop {
+            let mut settled = true;
+            for _ in 0..record_every_steps {
+                self.set_speed(sim);
+                sim.step()?;
+                settled &=
+                    (self.force(sim) - self.target_n_per_m).abs() <= 0.01 * self.target_n_per_m;
+            }
+            if settled {
+                return Ok(());
+            }
+            if sim.step_count() - start > limit {
+                return Err(Error::NoResult(format!(
+                    "DCB: the end compression did not settle within 1 % of {:.3e} N/m in {limit} \
+                     steps (force {:.3e} N/m)",
+                    self.target_n_per_m,
+                    self.force(sim)
+                )));
+            }
+        }
+    }
 }
 
 /// The farthest break within a quarter of the height of the midplane (m), if any: breaks in
