@@ -8,6 +8,7 @@ use rockcut::calibrate::{
 };
 use rockcut::output::{csv::write_csv, picture, vtk};
 use rockcut::scene::cutter::Profile;
+use rockcut::scene::dcb::DcbParams;
 use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups};
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
 use rockcut::sweep::run_sweep;
@@ -343,8 +344,11 @@ struct CheckArgs {
     /// Compression along the DCB's length (MPa), brought on before the slot opens and held by
     /// a servo-controlled end wall: it keeps the crack on the midplane (docs/calibration.md).
     /// 0 for none.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = DcbParams::default().end_compression_pa / 1e6)]
     dcb_compression_mpa: f64,
+    /// Speed of each of the DCB's loading walls (m/s); the slot opens at twice this.
+    #[arg(long, default_value_t = DcbParams::default().opening_speed_m_per_s)]
+    dcb_opening_speed_m_per_s: f64,
     /// Output folder for JSON, CSV, pictures and VTK files.
     #[arg(long, default_value = "results/check")]
     out: PathBuf,
@@ -482,6 +486,7 @@ fn check_seed(
 ) -> Result<MacroProperties, Error> {
     let mut setup = args.test.setup(seed);
     setup.dcb.end_compression_pa = args.dcb_compression_mpa * 1e6;
+    setup.dcb.opening_speed_m_per_s = args.dcb_opening_speed_m_per_s;
     let specimens = with_spinner("generating specimens", || {
         setup.specimens(material, Some(&args.test.run.specimen_cache))
     })?;
