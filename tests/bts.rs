@@ -113,5 +113,5 @@ fn brazilian_disk_splits_in_tension_along_the_loaded_diameter() {
         "the crack spans {:.3e} m of the {DIAMETER_M} m diameter",
         highest - lowest
     );
-    assert!(result.tensile_strength_pa > 0.0 && result.energy_balance_error < 0.01);
+    assert!(result.tensile_strength_pa > 0.0 && result.run.energy_balance_error < 0.01);
 }

@@ -37,12 +37,12 @@ fn the_crack_starts_at_the_notch_tip_and_the_energy_balance_closes() {
     println!(
         "DCB: {} particles, {} steps, {} bonds broken, advance {:.1} mm, {:?} bonds per grain, \
          balance error {:.1e}",
-        r.particles,
-        r.steps,
+        r.run.particles,
+        r.run.steps,
         sim.breaks.len(),
         1e3 * r.crack_advance_m,
         r.bonds_per_grain_of_advance,
-        r.energy_balance_error
+        r.run.energy_balance_error
     );
     // The first bond to break is at the notch tip: within three grains of its end on the
     // midplane (the slot's end is as ragged as the grains are large).
@@ -96,7 +96,11 @@ fn the_crack_starts_at_the_notch_tip_and_the_energy_balance_closes() {
         before.iter().all(|p| p.force_n_per_m <= last),
         "the load fell before any bond broke"
     );
-    assert!(r.energy_balance_error < 0.01, "{}", r.energy_balance_error);
+    assert!(
+        r.run.energy_balance_error < 0.01,
+        "{}",
+        r.run.energy_balance_error
+    );
 }
 
 #[test]
@@ -153,7 +157,11 @@ fn the_end_wall_holds_its_compression_while_the_slot_opens() {
         );
     }
     assert!(end.work > 0.0, "the end wall did no work");
-    assert!(r.energy_balance_error < 0.01, "{}", r.energy_balance_error);
+    assert!(
+        r.run.energy_balance_error < 0.01,
+        "{}",
+        r.run.energy_balance_error
+    );
     assert!(
         sim.breaks.len() > r.preload_broken_bonds,
         "the crack did not start"

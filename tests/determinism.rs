@@ -135,7 +135,7 @@ fn ucs_run_is_bit_identical_for_one_and_two_threads() {
         let (result, sim) = run_ucs(&m, specimen(), &params, &mut |_| {}).unwrap();
         println!(
             "threads {threads}: {} steps in {:.2?}, σc {:.3} MPa, {} bonds broken",
-            result.steps,
+            result.run.steps,
             t.elapsed(),
             result.peak_stress_pa / 1e6,
             sim.breaks.len()

@@ -30,8 +30,8 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
     println!(
         "{} disks, {} steps in {:.2?}: work {:.1} + {:.1} J/m, peaks {:.3e} / {:.3e} N/m, \
          chips {:.3e} m², {:?}, balance error {:.2e}",
-        one.particles,
-        one.steps,
+        one.run.particles,
+        one.run.steps,
         t.elapsed(),
         one.passes[0].work_j_per_m,
         one.passes[1].work_j_per_m,
@@ -39,7 +39,7 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
         one.passes[1].peak_normal_force_n_per_m,
         one.chip_area_m2,
         one.chipping,
-        one.energy_balance_error
+        one.run.energy_balance_error
     );
     assert_eq!(one.passes.len(), 2);
     for pass in &one.passes {
@@ -53,12 +53,12 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
         assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
     }
     assert!(
-        one.energy_balance_error < 0.01,
+        one.run.energy_balance_error < 0.01,
         "{}",
-        one.energy_balance_error
+        one.run.energy_balance_error
     );
     assert!(
-        (one.total_work_j_per_m - one.energy.boundary_work).abs()
+        (one.total_work_j_per_m - one.run.energy.boundary_work).abs()
             < 1e-9 * one.total_work_j_per_m.abs().max(1.0)
     );
     let two = run(2);
@@ -140,9 +140,9 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
         );
     }
     assert!(
-        whole.energy_balance_error < 0.01,
+        whole.run.energy_balance_error < 0.01,
         "{}",
-        whole.energy_balance_error
+        whole.run.energy_balance_error
     );
     let full = run(1);
     println!(
@@ -175,7 +175,7 @@ fn the_frozen_far_field_holds_still_and_reuses_only_forces_that_cannot_change() 
     );
     assert_eq!(
         rig.simulation().ledger.strain.to_bits(),
-        whole.energy.strain.to_bits()
+        whole.run.energy.strain.to_bits()
     );
 }
 
@@ -195,7 +195,7 @@ fn mass_scaling_by_four_is_the_rate_scale_doubled() {
     };
     let (scaled, _) = run_lcm(&heavy, block, &slow, &mut |_| {}).unwrap();
     let reference = run(1);
-    assert_eq!(scaled.steps, reference.steps);
+    assert_eq!(scaled.run.steps, reference.run.steps);
     assert_eq!(scaled.timestep_s, 2.0 * reference.timestep_s);
     assert_eq!(scaled.total_work_j_per_m, reference.total_work_j_per_m);
     assert_eq!(scaled.chip_area_m2, reference.chip_area_m2);

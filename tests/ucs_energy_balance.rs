@@ -47,7 +47,7 @@ fn ucs_run() -> &'static Run {
             .iter()
             .map(|q| q.energy_balance_error)
             .fold(0.0, f64::max);
-        let e = &result.energy;
+        let e = &result.run.energy;
         println!(
             "specimen: {} particles, {} bonds, porosity {:.4}, generated in {:.2?}",
             specimen.len(),
@@ -57,7 +57,7 @@ fn ucs_run() -> &'static Run {
         );
         println!(
             "UCS: {} steps of {:.3e} s in {:.2?}, {} curve points (peak at #{peak_index})",
-            result.steps, result.timestep_s, t_run, points_seen
+            result.run.steps, result.timestep_s, t_run, points_seen
         );
         println!(
             "σc {:.3} MPa at strain {:.4e}, E {:.3} GPa, ν {:.3}, broken bonds {} \
@@ -77,11 +77,11 @@ fn ucs_run() -> &'static Run {
         );
         println!(
             "energy balance error: end {:.4e}, worst up to the peak {worst_pre_peak:.4e}",
-            result.energy_balance_error
+            result.run.energy_balance_error
         );
         Run {
             broken_in_sim: sim.breaks.len(),
-            ledger_matches_sim: result.energy == sim.ledger,
+            ledger_matches_sim: result.run.energy == sim.ledger,
             specimen,
             result,
             points_seen,
@@ -102,7 +102,7 @@ fn peak_index(result: &UcsResult) -> usize {
 #[test]
 fn ucs_run_gives_plausible_properties_and_a_sound_ledger() {
     let run = ucs_run();
-    let (result, e) = (&run.result, &run.result.energy);
+    let (result, e) = (&run.result, &run.result.run.energy);
     println!(
         "{} particles; generation {:.2?}, UCS run {:.2?}",
         run.specimen.len(),
@@ -146,9 +146,9 @@ fn ucs_run_gives_plausible_properties_and_a_sound_ledger() {
 fn ucs_run_balances_its_energy() {
     let result = &ucs_run().result;
     assert!(
-        result.energy_balance_error < 0.01,
+        result.run.energy_balance_error < 0.01,
         "energy balance error {:.4e} at the end (allowed 0.01)",
-        result.energy_balance_error
+        result.run.energy_balance_error
     );
     for (k, q) in result.curve[..=peak_index(result)].iter().enumerate() {
         assert!(

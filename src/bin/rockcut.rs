@@ -1213,21 +1213,25 @@ fn print_table(name: &str, m: &MacroProperties, t: &MacroTargets) {
     }
     println!(
         "  UCS {} particles, {} steps, relative energy balance error {:.1e}; BTS {} particles, {} steps",
-        m.ucs.particles, m.ucs.steps, m.ucs.energy_balance_error, m.bts.particles, m.bts.steps
+        m.ucs.run.particles,
+        m.ucs.run.steps,
+        m.ucs.run.energy_balance_error,
+        m.bts.run.particles,
+        m.bts.run.steps
     );
     if let Some(d) = &m.dcb {
         println!(
             "  DCB {} particles, {} steps, crack grown {:.1} mm ({} bonds per grain, at most \
              {:.1} mm off the midplane), {} bonds broken under the end compression alone, \
              relative energy balance error {:.1e}",
-            d.particles,
-            d.steps,
+            d.run.particles,
+            d.run.steps,
             1e3 * d.crack_advance_m,
             d.bonds_per_grain_of_advance
                 .map_or("–".into(), |b| format!("{b:.2}")),
             1e3 * d.crack_max_offset_m,
             d.preload_broken_bonds,
-            d.energy_balance_error
+            d.run.energy_balance_error
         );
     }
 }

@@ -59,14 +59,14 @@ impl From<&LcmResult> for rockcut_cut_result {
             chip_area_m2: r.chip_area_m2,
             main_chip_area_m2: r.main_chip_area_m2.unwrap_or(0.0),
             specific_energy_j_per_m3: r.specific_energy_j_per_m3.unwrap_or(0.0),
-            energy_balance_error: r.energy_balance_error,
+            energy_balance_error: r.run.energy_balance_error,
             broken_bonds: r
                 .passes
                 .iter()
                 .map(|p| p.broken_tension + p.broken_shear)
                 .sum::<usize>() as u64,
-            particles: r.particles as u64,
-            steps: r.steps,
+            particles: r.run.particles as u64,
+            steps: r.run.steps,
             has_main_chip: (r.chipping == Chipping::MainChip).into(),
         }
     }

@@ -4,8 +4,7 @@
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
 use super::ucs::UcsParams;
-use super::{Loader, load_to_failure, walls_added};
-use crate::energy::EnergyLedger;
+use super::{Loader, RunSummary, load_to_failure, walls_added};
 use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::math::Vec2;
@@ -42,10 +41,8 @@ pub struct BtsResult {
     pub broken_shear: usize,
     /// From the energy balance, with E and ν supplied by the caller (from a UCS run).
     pub toughness: Option<Toughness>,
-    pub energy: EnergyLedger,
-    pub energy_balance_error: Real,
-    pub particles: usize,
-    pub steps: u64,
+    #[serde(flatten)]
+    pub run: RunSummary,
     pub curve: Vec<BtsPoint>,
 }
 
@@ -110,10 +107,7 @@ pub fn run_bts(
         broken_tension: tension,
         broken_shear: shear,
         toughness,
-        energy: sim.ledger,
-        energy_balance_error: sim.ledger.relative_balance_error(),
-        particles: sim.particles.len(),
-        steps: sim.step_count(),
+        run: RunSummary::of(&sim),
         curve,
     };
     Ok((result, sim))

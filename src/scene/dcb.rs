@@ -16,8 +16,7 @@
 //! the crack, it does no work on the mode-I opening.
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
-use super::walls_added;
-use crate::energy::EnergyLedger;
+use super::{RunSummary, walls_added};
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
@@ -184,10 +183,8 @@ pub struct DcbResult {
     pub preload_broken_bonds: usize,
     pub broken_tension: usize,
     pub broken_shear: usize,
-    pub energy: EnergyLedger,
-    pub energy_balance_error: Real,
-    pub particles: usize,
-    pub steps: u64,
+    #[serde(flatten)]
+    pub run: RunSummary,
     pub curve: Vec<DcbPoint>,
 }
 
@@ -306,10 +303,7 @@ pub fn run_dcb(
         preload_broken_bonds,
         broken_tension: tension,
         broken_shear: shear,
-        energy: sim.ledger,
-        energy_balance_error: sim.ledger.relative_balance_error(),
-        particles: sim.particles.len(),
-        steps: sim.step_count(),
+        run: RunSummary::of(&sim),
         curve,
     };
     Ok((result, sim))

@@ -3,10 +3,10 @@
 //! the penetration and unloading with the disc kinematics. Measures normal force, work, broken
 //! bonds, the chips and the specific energy.
 
+use super::RunSummary;
 use super::cutter::{Pass, Profile};
 use crate::chips::Debris;
 use crate::chips::MainChipRule;
-use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::Real;
@@ -272,10 +272,8 @@ pub struct LcmResult {
     pub fines: usize,
     pub fines_area_m2: Real,
     pub debris: Debris,
-    pub energy: EnergyLedger,
-    pub energy_balance_error: Real,
-    pub particles: usize,
-    pub steps: u64,
+    #[serde(flatten)]
+    pub run: RunSummary,
     pub timestep_s: Real,
 }
 
@@ -367,10 +365,7 @@ pub fn continue_lcm(
         fines: debris.fines,
         fines_area_m2: debris.fines_area_m2,
         debris,
-        energy: sim.ledger,
-        energy_balance_error: sim.ledger.relative_balance_error(),
-        particles: sim.particles.len(),
-        steps: sim.step_count(),
+        run: RunSummary::of(sim),
         timestep_s: sim.dt(),
         passes,
     };

@@ -9,13 +9,42 @@ pub mod lcm;
 pub mod toughness;
 pub mod ucs;
 
+use crate::energy::EnergyLedger;
 use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
 use crate::sim::Simulation;
 use crate::wall::Wall;
+use serde::{Deserialize, Serialize};
 use toughness::EnergySample;
 use ucs::UcsParams;
+
+/// What the UCS, BTS, DCB and LCM results record of the run itself, flattened into each so
+/// its JSON keys stay the result's own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// The energy ledger at the end of the run (J per m depth).
+    pub energy: EnergyLedger,
+    /// `EnergyLedger::relative_balance_error` of that ledger: the fraction of the energy flow
+    /// the books do not account for.
+    pub energy_balance_error: Real,
+    /// Particles in the simulation at the end.
+    pub particles: usize,
+    /// Time steps taken.
+    pub steps: u64,
+}
+
+impl RunSummary {
+    /// Of `sim` as it stands, when a scene has finished with it.
+    pub fn of(sim: &Simulation) -> Self {
+        RunSummary {
+            energy: sim.ledger,
+            energy_balance_error: sim.ledger.relative_balance_error(),
+            particles: sim.particles.len(),
+            steps: sim.step_count(),
+        }
+    }
+}
 
 /// Adds a frictionless platen below and one above the specimen, touching its extreme particles,
 /// each `overhang` wider than the specimen on both sides.

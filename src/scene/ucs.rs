@@ -3,8 +3,7 @@
 //! the energy-balance fracture toughness.
 
 use super::toughness::{Toughness, fracture_toughness};
-use super::{add_platens, load_to_failure, slope, walls_added};
-use crate::energy::EnergyLedger;
+use super::{RunSummary, add_platens, load_to_failure, slope, walls_added};
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{DEPTH_M, Real};
@@ -103,11 +102,8 @@ pub struct UcsResult {
     pub broken_tension: usize,
     pub broken_shear: usize,
     pub toughness: Option<Toughness>,
-    pub energy: EnergyLedger,
-    /// |balance error| / energy put in, at the end of the run.
-    pub energy_balance_error: Real,
-    pub particles: usize,
-    pub steps: u64,
+    #[serde(flatten)]
+    pub run: RunSummary,
     pub timestep_s: Real,
     pub curve: Vec<UcsPoint>,
 }
@@ -218,10 +214,7 @@ pub fn run_ucs(
         broken_tension: tension,
         broken_shear: shear,
         toughness,
-        energy: sim.ledger,
-        energy_balance_error: sim.ledger.relative_balance_error(),
-        particles: sim.particles.len(),
-        steps: sim.step_count(),
+        run: RunSummary::of(&sim),
         timestep_s: sim.dt(),
         curve,
     };
