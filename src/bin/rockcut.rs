@@ -337,8 +337,9 @@ struct CheckArgs {
     test: TestArgs,
     /// Test that gives K_IC by the energy balance (Eq. 1–4): the Brazilian disk's split
     /// (seconds; unstable, so it also counts the energy the split releases) or a wedge-opened
-    /// double cantilever beam, 24 × 12 cm with a 6 cm notch, whose crack grows stably (about
-    /// 47,700 disks and 292,000 steps: some 20 minutes on 2 cores; docs/calibration.md).
+    /// double cantilever beam, 24 × 12 cm with a 6 cm notch, compressed along its length,
+    /// whose crack grows stably (about 47,700 disks and 230,000 steps: some 20 minutes on 2
+    /// cores; docs/calibration.md).
     #[arg(long, value_enum, default_value = "bts")]
     kic_test: KicTest,
     /// Compression along the DCB's length (MPa), brought on before the slot opens and held by

@@ -48,7 +48,9 @@ pub struct DcbParams {
     /// half the specimen's height of the far end.
     pub max_crack_advance_m: Option<Real>,
     /// Compression along the specimen's length (Pa), applied before the slot is opened and
-    /// held while it opens; 0 for none.
+    /// held while it opens; 0 for none. The default, 6 MPa, is about the tension the arms'
+    /// bending puts along the crack line by beam theory (`√3 K / √h` at the crack tip: 6.6 MPa
+    /// for K 0.93 MPa√m and 5.9 cm arms).
     pub end_compression_pa: Real,
     /// The end wall's top speed while it brings the compression on and holds it (m/s).
     pub end_wall_speed_m_per_s: Real,
@@ -66,7 +68,7 @@ impl Default for DcbParams {
             record_every_steps: 200,
             max_opening_m: 0.004,
             max_crack_advance_m: Some(0.06),
-            end_compression_pa: 0.0,
+            end_compression_pa: 6e6,
             end_wall_speed_m_per_s: 0.05,
             sim: SimConfig::default(),
         }
