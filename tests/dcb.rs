@@ -156,7 +156,7 @@ fn the_end_wall_holds_its_compression_while_the_slot_opens() {
             q.opening_m
         );
     }
-    assert!(end.work > 0.0, "the end wall did no work");
+    assert!(end.a.x > left, "the end wall did not move in");
     assert!(
         r.run.energy_balance_error < 0.01,
         "{}",
@@ -201,6 +201,13 @@ fn bad_dcb_values_are_rejected_before_running() {
             },
             "end_compression_pa",
         ),
+        (
+            DcbParams {
+                end_wall_speed_m_per_s: f64::NAN,
+                ..params()
+            },
+            "end_wall_speed_m_per_s",
+        ),
     ] {
         let e = run_dcb(&material, &specimen, &p, ELASTIC, &mut |_| {})
             .err()
@@ -208,6 +215,11 @@ fn bad_dcb_values_are_rejected_before_running() {
             .to_string();
         assert!(e.contains(field) && e.contains("allowed"), "{e}");
     }
+    let e = run_dcb(&material, &specimen, &params(), (0.0, 0.2), &mut |_| {})
+        .err()
+        .expect("E = 0 accepted")
+        .to_string();
+    assert!(e.contains("youngs_modulus_pa"), "{e}");
     let disk = Specimen::generate(
         &material,
         &GenerationParams::new(Shape::Disk { diameter_m: 0.05 }, 1),

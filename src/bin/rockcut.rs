@@ -488,6 +488,10 @@ fn check_seed(
     let mut setup = args.test.setup(seed);
     setup.dcb.end_compression_pa = args.dcb_compression_mpa * 1e6;
     setup.dcb.opening_speed_m_per_s = args.dcb_opening_speed_m_per_s;
+    if args.kic_test == KicTest::Dcb {
+        // Before the minutes of UCS and BTS, not after.
+        setup.dcb.validate(setup.dcb_width_m, setup.dcb_height_m)?;
+    }
     let specimens = with_spinner("generating specimens", || {
         setup.specimens(material, Some(&args.test.run.specimen_cache))
     })?;

@@ -13,10 +13,13 @@
 //! line (a positive T-stress), and a crack that strays from the midplane turns into an arm.
 //! A compression along the specimen's length, held constant by a servo-controlled wall on its
 //! left end, makes the T-stress negative and keeps the crack on its plane; being parallel to
-//! the crack, it does no work on the mode-I opening.
+//! the crack, it does no work on the mode-I opening in a continuum (in the lattice it raises
+//! G_IC a little: docs/calibration.md). Bonds the compression alone breaks are not counted
+//! as crack.
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
 use super::{RunSummary, walls_added};
+use crate::contact::BondBreak;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
@@ -127,13 +130,16 @@ impl DcbParams {
                 &format!("1e-6 m to the specimen width {width_m} m"),
             )?;
         }
-        check_range(
-            "end_compression_pa",
-            self.end_compression_pa,
-            0.0,
-            1e8,
-            "0 (none) to 1e8 Pa",
-        )?;
+        // Below 10 kPa the force is within its own noise of 1 %, and the servo never settles.
+        if self.end_compression_pa != 0.0 {
+            check_range(
+                "end_compression_pa",
+                self.end_compression_pa,
+                1e4,
+                1e8,
+                "0 (none) or 1e4 to 1e8 Pa",
+            )?;
+        }
         check_range(
             "end_wall_speed_m_per_s",
             self.end_wall_speed_m_per_s,
@@ -158,8 +164,8 @@ pub struct DcbPoint {
     pub broken_bonds: usize,
     /// How far the crack has run beyond the notch (m): the farthest break near the midplane.
     pub crack_advance_m: Real,
-    /// Force of the end wall (N per m depth): the end compression times the specimen's
-    /// height while the servo holds it; 0 without.
+    /// Measured force on the end wall (N per m depth), which the servo holds at the end
+    /// compression times the specimen's height; 0 without.
     pub end_force_n_per_m: Real,
     /// Crack energy `Uc = Ut − Us` of Eq. 2 (J per m depth).
     pub crack_energy_j_per_m: Real,
@@ -210,7 +216,7 @@ pub fn run_dcb(
         ));
     };
     params.validate(width_m, height_m)?;
-    check_range("youngs_modulus_pa", elastic.0, 1.0, 1e13, "1 to 1e13 Pa")?;
+    check_range("youngs_modulus_pa", elastic.0, 1e6, 1e13, "1e6 to 1e13 Pa")?;
     check_range("poisson_ratio", elastic.1, -0.99, 0.5, "-0.99 to 0.5")?;
     let (lo, hi) = super::bounding_box(&specimen.positions, &specimen.radii);
     let mid = 0.5 * (lo.y + hi.y);
@@ -250,7 +256,8 @@ pub fn run_dcb(
         }
         // The mean force over the record: the work the walls did per unit of opening.
         let force = (loading_work(&sim) - work_before) / (opening - opening_before);
-        let advance = crack_tip(&sim, mid, height_m).map_or(0.0, |x| (x - tip_x).max(0.0));
+        let advance = crack_tip(&sim.breaks[preload_broken_bonds..], mid, height_m)
+            .map_or(0.0, |x| (x - tip_x).max(0.0));
         let point = DcbPoint {
             opening_m: opening,
             force_n_per_m: force,
@@ -262,7 +269,9 @@ pub fn run_dcb(
         };
         on_point(&point);
         curve.push(point);
-        energy.push(super::toughness::EnergySample::of(&sim));
+        let mut sample = super::toughness::EnergySample::of(&sim);
+        sample.broken_bonds -= preload_broken_bonds;
+        energy.push(sample);
         if force > peak {
             (peak, peak_index) = (force, energy.len() - 1);
         }
@@ -291,14 +300,14 @@ pub fn run_dcb(
         elastic.1,
     );
     let (tension, shear) = count_modes(&sim);
+    let crack = &sim.breaks[preload_broken_bonds..];
     let result = DcbResult {
         toughness,
         peak_force_n_per_m: peak,
         crack_advance_m: advance,
         bonds_per_grain_of_advance: (advance > 0.0)
-            .then(|| sim.breaks.len() as Real * notched.mean_diameter() / advance),
-        crack_max_offset_m: sim
-            .breaks
+            .then(|| crack.len() as Real * notched.mean_diameter() / advance),
+        crack_max_offset_m: crack
             .iter()
             .map(|b| (b.position.y - mid).abs())
             .fold(0.0, Real::max),
@@ -376,6 +385,10 @@ fn add_loading_walls(
     Ok((top, bottom))
 }
 
+/// At most this many steps to bring the end compression on (some twenty times all the steps
+/// of a full-size run).
+const MAX_PRELOAD_STEPS: u64 = 5_000_000;
+
 /// The wall on the left end that holds the specimen's length at a constant compression. Each
 /// step its speed is set from the force error, with a gain that would close half the error in
 /// one step against the disks touching it (the specimen behind them is softer, so it closes
@@ -433,15 +446,18 @@ impl EndServo {
 
     /// Brings the compression on and returns once the force has stayed within 1 % of its
     /// target for a whole record. Fails if that takes more than twenty times as long as the
-    /// end wall needs at top speed for the elastic shortening `shortening_m`, plus 50 records.
+    /// end wall needs at top speed for the elastic shortening `shortening_m`, plus 50 records,
+    /// or more than `MAX_PRELOAD_STEPS` in all.
     fn bring_on(
         &self,
         sim: &mut Simulation,
         shortening_m: Real,
         record_every_steps: u64,
     ) -> Result<()> {
-        let limit =
-            (20.0 * shortening_m / (self.max_speed * sim.dt())) as u64 + 50 * record_every_steps;
+        let travel_steps = (20.0 * shortening_m / (self.max_speed * sim.dt())) as u64;
+        let limit = travel_steps
+            .saturating_add(record_every_steps.saturating_mul(50))
+            .min(MAX_PRELOAD_STEPS);
         let start = sim.step_count();
         loop {
             let mut settled = true;
@@ -468,8 +484,8 @@ impl EndServo {
 
 /// The farthest break within a quarter of the height of the midplane (m), if any: breaks in
 /// the arms, away from the crack's path, do not move the tip.
-fn crack_tip(sim: &Simulation, mid: Real, height_m: Real) -> Option<Real> {
-    sim.breaks
+fn crack_tip(breaks: &[BondBreak], mid: Real, height_m: Real) -> Option<Real> {
+    breaks
         .iter()
         .filter(|b| (b.position.y - mid).abs() < 0.25 * height_m)
         .map(|b| b.position.x)
