@@ -31,13 +31,24 @@ fn ok(status: rockcut_status) {
 }
 
 /// Threads of this process that rockcut started (its pools name them `rockcut-…`); other
-/// tests of this binary may run their own threads meanwhile.
+/// tests of this binary may run their own threads meanwhile. A joined thread can stay listed
+/// in /proc for a moment after the join returns (the kernel wakes the joiner before it removes
+/// the task), so a non-zero count is read again for up to a second before it is believed.
 fn rockcut_threads() -> usize {
-    std::fs::read_dir("/proc/self/task")
-        .unwrap()
-        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("comm")).ok())
-        .filter(|name| name.starts_with("rockcut"))
-        .count()
+    let count = || {
+        std::fs::read_dir("/proc/self/task")
+            .unwrap()
+            .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("comm")).ok())
+            .filter(|name| name.starts_with("rockcut"))
+            .count()
+    };
+    for _ in 0..100 {
+        if count() == 0 {
+            return 0;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    count()
 }
 
 /// Resident memory (bytes), from /proc.
