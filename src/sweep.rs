@@ -5,7 +5,8 @@ use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::math::Real;
 use crate::pool::WorkerPool;
-use crate::scene::lcm::{Chipping, LcmParams, LcmResult, run_lcm};
+use crate::rig::CuttingRig;
+use crate::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, run_lcm};
 use crate::specimen::Specimen;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -34,6 +35,23 @@ pub struct SweepResult {
     pub optimum: Option<Optimum>,
 }
 
+/// What a sweep's caller sees of each case while it runs, on the case's worker thread: its
+/// events (for pictures after each pass) and its end (to save its files or show progress).
+/// `case` is the index of the case's spacing. `()` observes nothing.
+pub trait CaseObserver: Sync {
+    /// The case is about to be built and run.
+    fn started(&self, _case: usize) {}
+    /// An event of the running case.
+    fn event(&self, _case: usize, _event: LcmEvent) {}
+    /// The case has finished: its result and the rig in its final state. An error here is
+    /// the sweep's error (the other cases still run to their end).
+    fn finished(&self, _case: usize, _result: &LcmResult, _rig: &CuttingRig) -> Result<()> {
+        Ok(())
+    }
+}
+
+impl CaseObserver for () {}
+
 /// Runs every spacing on the same specimen with `base`'s other settings, `workers` cases at a
 /// time (each case single-threaded, so results do not depend on `workers`).
 pub fn run_sweep(
@@ -42,7 +60,7 @@ pub fn run_sweep(
     base: &LcmParams,
     spacings_m: &[Real],
     workers: usize,
-    on_case: &(dyn Fn(&LcmResult) + Sync),
+    observer: &dyn CaseObserver,
 ) -> Result<SweepResult> {
     if spacings_m.is_empty() {
         return Err(Error::invalid("spacings", "none", "at least one spacing"));
@@ -74,9 +92,11 @@ pub fn run_sweep(
     let results: Vec<Result<LcmResult>> = pool.install(|| {
         cases
             .par_iter()
-            .map(|c| {
-                let r = run_lcm(material, specimen, c, &mut |_| {})?.0;
-                on_case(&r);
+            .enumerate()
+            .map(|(case, c)| {
+                observer.started(case);
+                let (r, rig) = run_lcm(material, specimen, c, &mut |e| observer.event(case, e))?;
+                observer.finished(case, &r, &rig)?;
                 Ok(r)
             })
             .collect()

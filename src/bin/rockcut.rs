@@ -6,15 +6,19 @@ use rockcut::calibrate::{
     CalibrationRound, CheckSetup, MacroProperties, MacroTargets, MacroValues, Measurement,
     Progress, SeedSpread, Tolerances, Verdict, calibrate, measure, measure_dcb,
 };
+use rockcut::chips::Debris;
 use rockcut::output::{csv::write_csv, picture, vtk};
+use rockcut::rig::CuttingRig;
 use rockcut::scene::cutter::Profile;
 use rockcut::scene::dcb::DcbParams;
 use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups};
+use rockcut::sim::Simulation;
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
-use rockcut::sweep::run_sweep;
+use rockcut::sweep::{CaseObserver, run_sweep};
 use rockcut::{Error, Material};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
@@ -686,7 +690,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     } else {
         checkpoint.refuse_to_overwrite()?;
         let block = args.lcm.block(&material)?;
-        rockcut::rig::CuttingRig::new(&material, &block, &params)?
+        CuttingRig::new(&material, &block, &params)?
     };
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
@@ -702,12 +706,8 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             q.normal_force_n_per_m / 1e3
         )),
         LcmEvent::PassDone(k, sim, debris) => {
-            let groups = picture_groups(sim.particles.len(), debris);
-            for ext in ["png", "svg"] {
-                let path = args.out.join(format!("after_pass_{}.{ext}", k + 1));
-                if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
-                    picture_error.get_or_insert(e);
-                }
+            if let Err(e) = write_pass_pictures(&args.out, k, sim, debris) {
+                picture_error.get_or_insert(e);
             }
         }
         LcmEvent::Checkpoint(rig) => {
@@ -726,12 +726,42 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         return Err(e);
     }
     print_cut(&result);
-    let mut summary = cut_summary(&result);
-    summary["wall_time_s"] = started.elapsed().as_secs_f64().into();
-    write_file(&args.out.join("cut.json"), &to_json(&summary))?;
+    write_cut_files(&args.out, &result, &rig, started.elapsed())?;
+    // Last: until every result is written the checkpoint can still finish the cut.
+    checkpoint.remove()?;
+    print_written(&args.out, started);
+    Ok(())
+}
+
+/// The pictures of the block after pass `k` (chips coloured, broken bonds marked).
+fn write_pass_pictures(
+    dir: &Path,
+    k: usize,
+    sim: &Simulation,
+    debris: &Debris,
+) -> Result<(), Error> {
+    let groups = picture_groups(sim.particles.len(), debris);
+    for ext in ["png", "svg"] {
+        let path = dir.join(format!("after_pass_{}.{ext}", k + 1));
+        picture::render_specimen(&path, sim, Some(&groups))?;
+    }
+    Ok(())
+}
+
+/// What `rockcut cut` writes of a finished cut besides the pictures after each pass: the
+/// result, the force curves, the particles for ParaView and the final state (for `chips`).
+fn write_cut_files(
+    dir: &Path,
+    result: &LcmResult,
+    rig: &CuttingRig,
+    wall_time: Duration,
+) -> Result<(), Error> {
+    let mut summary = cut_summary(result);
+    summary["wall_time_s"] = wall_time.as_secs_f64().into();
+    write_file(&dir.join("cut.json"), &to_json(&summary))?;
     for (k, pass) in result.passes.iter().enumerate() {
         write_csv(
-            &args.out.join(format!("force_pass_{}.csv", k + 1)),
+            &dir.join(format!("force_pass_{}.csv", k + 1)),
             &["time_s", "penetration_m", "normal_force_n_per_m"],
             pass.curve
                 .iter()
@@ -750,20 +780,17 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         .collect();
     for ext in ["svg", "png"] {
         picture::plot_curves(
-            &args.out.join(format!("force_penetration.{ext}")),
+            &dir.join(format!("force_penetration.{ext}")),
             "Normal force vs penetration",
             "penetration (mm)",
             "normal force (kN per m depth)",
             &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
         )?;
     }
-    vtk::write_vtp(&args.out.join("particles.vtp"), rig.simulation())?;
-    vtk::write_breaks_vtp(&args.out.join("breaks.vtp"), rig.simulation())?;
-    let state = args.out.join("final_state.bin");
+    vtk::write_vtp(&dir.join("particles.vtp"), rig.simulation())?;
+    vtk::write_breaks_vtp(&dir.join("breaks.vtp"), rig.simulation())?;
+    let state = dir.join("final_state.bin");
     std::fs::write(&state, rig.to_bytes()).map_err(|e| Error::io(&state, e))?;
-    // Last: until every result is written the checkpoint can still finish the cut.
-    checkpoint.remove()?;
-    print_written(&args.out, started);
     Ok(())
 }
 
@@ -994,15 +1021,21 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
     let mut sweeps = Vec::new();
     for seed in checked_seeds(&args.seeds)? {
         let block = args.lcm.block_of_seed(&material, seed)?;
+        let files = CaseFiles::new(
+            &args.out.join(format!("seed{seed}")),
+            &args.spacings_mm,
+            None,
+        )?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
-            run_sweep(
+            let sweep = run_sweep(
                 &material,
                 &block,
                 &base,
                 &spacings,
                 args.lcm.threads(),
-                &|_| {},
-            )
+                &files,
+            );
+            files.into_result(sweep)
         })?;
         println!("seed {seed} ({} disks):", block.len());
         for r in &sweep.cases {
@@ -1040,6 +1073,7 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
 }
 
 fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
+    case_dirs(&args.out, &args.spacings_mm)?;
     if !args.seeds.is_empty() {
         return run_seeded_sweeps(args);
     }
@@ -1048,7 +1082,6 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         .lcm
         .params(args.spacings_mm.first().copied().unwrap_or(40.0) * 1e-3);
     let block = args.lcm.block(&material)?;
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
     let started = Instant::now();
     let bar = ProgressBar::new(spacings.len() as u64);
@@ -1057,19 +1090,17 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
             .expect("valid template"),
     );
     bar.enable_steady_tick(Duration::from_millis(200));
+    let files = CaseFiles::new(&args.out, &args.spacings_mm, Some(&bar))?;
     let sweep = run_sweep(
         &material,
         &block,
         &base,
         &spacings,
         args.lcm.threads(),
-        &|r: &LcmResult| {
-            bar.inc(1);
-            bar.set_message(format!("s/p {:.1} done", r.s_over_p));
-        },
+        &files,
     );
     bar.finish_and_clear();
-    let sweep = sweep?;
+    let sweep = files.into_result(sweep)?;
     println!(
         "p = {:.1} mm, {} disks, loading-rate scale {}",
         1e3 * sweep.penetration_m,
@@ -1130,6 +1161,88 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
     }
     print_written(&args.out, started);
     Ok(())
+}
+
+/// A sweep's files: each case writes what `rockcut cut` writes into its own folder (`s40mm/`
+/// under the sweep's), so `rockcut chips --cut-dir` can count any case again.
+struct CaseFiles<'a> {
+    dirs: Vec<PathBuf>,
+    started: Vec<Mutex<Option<Instant>>>,
+    bar: Option<&'a ProgressBar>,
+    /// The first picture that could not be written: reported once the cases have run.
+    picture_error: Mutex<Option<Error>>,
+}
+
+impl<'a> CaseFiles<'a> {
+    /// Creates the case folders.
+    fn new(out: &Path, spacings_mm: &[f64], bar: Option<&'a ProgressBar>) -> Result<Self, Error> {
+        let dirs = case_dirs(out, spacings_mm)?;
+        for dir in &dirs {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        Ok(Self {
+            started: dirs.iter().map(|_| Mutex::new(None)).collect(),
+            dirs,
+            bar,
+            picture_error: Mutex::new(None),
+        })
+    }
+
+    /// The sweep's result, or the first error, a picture's included.
+    fn into_result<T>(self, sweep: Result<T, Error>) -> Result<T, Error> {
+        let sweep = sweep?;
+        match self
+            .picture_error
+            .into_inner()
+            .unwrap_or_else(|e| e.into_inner())
+        {
+            None => Ok(sweep),
+            Some(e) => Err(e),
+        }
+    }
+}
+
+/// The folder of each sweep case, refusing a spacing given twice (its folder would be shared).
+fn case_dirs(out: &Path, spacings_mm: &[f64]) -> Result<Vec<PathBuf>, Error> {
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    for s in spacings_mm {
+        let dir = out.join(format!("s{s}mm"));
+        if dirs.contains(&dir) {
+            return Err(Error::invalid(
+                "--spacings-mm",
+                s,
+                "each spacing once (every case writes its own folder)",
+            ));
+        }
+        dirs.push(dir);
+    }
+    Ok(dirs)
+}
+
+impl CaseObserver for CaseFiles<'_> {
+    fn started(&self, case: usize) {
+        *self.started[case].lock().unwrap_or_else(|e| e.into_inner()) = Some(Instant::now());
+    }
+
+    fn event(&self, case: usize, event: LcmEvent) {
+        if let LcmEvent::PassDone(k, sim, debris) = event {
+            if let Err(e) = write_pass_pictures(&self.dirs[case], k, sim, debris) {
+                let mut first = self.picture_error.lock().unwrap_or_else(|e| e.into_inner());
+                first.get_or_insert(e);
+            }
+        }
+    }
+
+    fn finished(&self, case: usize, result: &LcmResult, rig: &CuttingRig) -> rockcut::Result<()> {
+        let started = *self.started[case].lock().unwrap_or_else(|e| e.into_inner());
+        let wall_time = started.map_or(Duration::ZERO, |t| t.elapsed());
+        write_cut_files(&self.dirs[case], result, rig, wall_time)?;
+        if let Some(bar) = self.bar {
+            bar.inc(1);
+            bar.set_message(format!("s/p {:.1} done", result.s_over_p));
+        }
+        Ok(())
+    }
 }
 
 fn print_cut(r: &LcmResult) {

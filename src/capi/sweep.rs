@@ -129,7 +129,7 @@ pub extern "C" fn rockcut_sweep_run(
             &scene.lcm,
             &spacings,
             workers as usize,
-            &|_| {},
+            &(),
         )?;
         let best = sweep.optimum.as_ref();
         let summary = rockcut_optimum {
