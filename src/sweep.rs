@@ -10,6 +10,7 @@ use crate::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, run_lcm};
 use crate::specimen::Specimen;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
 
 /// Where the minimum specific energy lies and how it was found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,14 +40,11 @@ pub struct SweepResult {
 /// events (for pictures after each pass) and its end (to save its files or show progress).
 /// `case` is the index of the case's spacing. `()` observes nothing.
 pub trait CaseObserver: Sync {
-    /// The case is about to be built and run.
-    fn started(&self, _case: usize) {}
     /// An event of the running case.
     fn event(&self, _case: usize, _event: LcmEvent) {}
-    /// The case has finished: its result and the rig in its final state. An error here is
-    /// the sweep's error (the other cases still run to their end).
-    fn finished(&self, _case: usize, _result: &LcmResult, _rig: &CuttingRig) -> Result<()> {
-        Ok(())
+    /// The case has finished after `wall_time` (building its rig included): its result and
+    /// the rig in its final state.
+    fn finished(&self, _case: usize, _result: &LcmResult, _rig: &CuttingRig, _wall_time: Duration) {
     }
 }
 
@@ -94,9 +92,9 @@ pub fn run_sweep(
             .par_iter()
             .enumerate()
             .map(|(case, c)| {
-                observer.started(case);
+                let started = Instant::now();
                 let (r, rig) = run_lcm(material, specimen, c, &mut |e| observer.event(case, e))?;
-                observer.finished(case, &r, &rig)?;
+                observer.finished(case, &r, &rig, started.elapsed());
                 Ok(r)
             })
             .collect()

@@ -1,10 +1,12 @@
 //! The command line's main job on a small coarse block: `rockcut sweep` writes, besides its
-//! summary, each case's folder as `rockcut cut` writes it (the same numbers), `rockcut chips`
-//! counts a sweep case again from its saved state, and a spacing given twice is refused before
-//! anything runs.
+//! summary, each case's folder as `rockcut cut` writes it (the same numbers, also through
+//! `--seeds`), `rockcut chips` counts a sweep case again from its saved state, and a bad
+//! spacing list is refused before anything runs.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+
+mod common;
 
 /// A fresh scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -14,9 +16,9 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// `rockcut <args>` on the coarse 8 × 3.5 cm block of the library tests (grains × 2.5, seed 3,
-/// 200× the real disc's rate).
-fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Output {
+/// `rockcut <command>` on the coarse 8 × 3.5 cm block of the library tests (grains × 2.5,
+/// 200× the real disc's rate), with `extra` flags.
+fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Command {
     let coarse = [
         "--grain-scale",
         "2.5",
@@ -26,27 +28,14 @@ fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Output {
         "35",
         "--rate-scale",
         "200",
-        "--seed",
-        "3",
     ];
-    Command::new(env!("CARGO_BIN_EXE_rockcut"))
-        .arg(command)
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+    c.arg(command)
         .args(coarse)
         .arg("--specimen-cache")
         .arg(dir.join("specimens"))
-        .args(extra)
-        .output()
-        .unwrap()
-}
-
-fn succeeded(out: &Output) -> String {
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "failed:\n{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
+        .args(extra);
+    c
 }
 
 fn json(path: &Path) -> serde_json::Value {
@@ -64,19 +53,22 @@ fn numbers_of(path: &Path) -> serde_json::Value {
 fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
     let dir = scratch("sweep");
     let sweep = dir.join("sweep");
-    let out = rockcut(
-        "sweep",
-        &dir,
-        &[
-            "--spacings-mm",
-            "20,30",
-            "--threads",
-            "2",
-            "--out",
-            sweep.to_str().unwrap(),
-        ],
+    common::run(
+        rockcut(
+            "sweep",
+            &dir,
+            &[
+                "--seed",
+                "3",
+                "--spacings-mm",
+                "20,30",
+                "--threads",
+                "2",
+                "--out",
+            ],
+        )
+        .arg(&sweep),
     );
-    succeeded(&out);
     let summary = json(&sweep.join("sweep.json"));
     for name in ["sweep.csv", "specific_energy.png", "specific_energy.svg"] {
         assert!(sweep.join(name).is_file(), "{name}");
@@ -90,9 +82,11 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
             "force_pass_1.csv",
             "force_pass_2.csv",
             "force_penetration.png",
+            "force_penetration.svg",
             "after_pass_1.png",
             "after_pass_2.png",
             "after_pass_1.svg",
+            "after_pass_2.svg",
             "particles.vtp",
             "breaks.vtp",
             "final_state.bin",
@@ -115,45 +109,57 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
         assert!(wall > 0.0, "{s}: wall time {wall}");
     }
 
-    // The same case run alone by `rockcut cut` gives the sweep case's numbers, all of them.
+    // The same case run alone by `rockcut cut`, and in a sweep over seeds, gives the sweep
+    // case's numbers, all of them.
+    let ours = numbers_of(&sweep.join("s30mm/cut.json"));
     let alone = dir.join("cut");
-    let out = rockcut(
-        "cut",
-        &dir,
-        &[
-            "--spacing-mm",
-            "30",
-            "--threads",
-            "1",
-            "--out",
-            alone.to_str().unwrap(),
-        ],
+    common::run(
+        rockcut(
+            "cut",
+            &dir,
+            &[
+                "--seed",
+                "3",
+                "--spacing-mm",
+                "30",
+                "--threads",
+                "1",
+                "--out",
+            ],
+        )
+        .arg(&alone),
     );
-    succeeded(&out);
-    assert_eq!(
-        numbers_of(&alone.join("cut.json")),
-        numbers_of(&sweep.join("s30mm/cut.json"))
+    assert_eq!(numbers_of(&alone.join("cut.json")), ours);
+    let seeded = dir.join("seeded");
+    common::run(
+        rockcut(
+            "sweep",
+            &dir,
+            &["--seeds", "3", "--spacings-mm", "30", "--out"],
+        )
+        .arg(&seeded),
     );
+    assert!(seeded.join("seeds.json").is_file());
+    assert_eq!(numbers_of(&seeded.join("seed-3/s30mm/cut.json")), ours);
 
     // `chips` reads the sweep case's saved state: at the default neck limit (2 bonds) it
     // finds the chip area the sweep reported.
-    let out = Command::new(env!("CARGO_BIN_EXE_rockcut"))
-        .args([
-            "chips",
-            "--damage-thresholds",
-            "none",
-            "--neck-bonds",
-            "2",
-            "--cut-dir",
-        ])
-        .arg(sweep.join("s30mm"))
-        .output()
-        .unwrap();
-    let text = succeeded(&out);
+    let (text, _) = common::run(
+        Command::new(env!("CARGO_BIN_EXE_rockcut"))
+            .args([
+                "chips",
+                "--damage-thresholds",
+                "none",
+                "--neck-bonds",
+                "2",
+                "--cut-dir",
+            ])
+            .arg(sweep.join("s30mm")),
+    );
     let area = cases[1]["chip_area_m2"].as_f64().unwrap();
     let line = text
         .lines()
-        .find(|l| l.contains("neck of at most   2 bonds"))
+        .find(|l| l.contains("at most") && l.contains(" 2 bonds:"))
         .unwrap_or_else(|| panic!("no neck line in:\n{text}"));
     assert!(
         line.contains(&format!("chips {area:.3e} m²")),
@@ -163,26 +169,25 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
 }
 
 #[test]
-fn a_spacing_given_twice_is_refused_before_anything_runs() {
-    let dir = scratch("twice");
+fn a_spacing_given_twice_or_out_of_range_is_refused_before_anything_runs() {
+    let dir = scratch("refused");
     let sweep = dir.join("sweep");
-    let out = rockcut(
-        "sweep",
-        &dir,
-        &[
-            "--spacings-mm",
-            "30,20,30",
-            "--out",
-            sweep.to_str().unwrap(),
-        ],
-    );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        stderr.contains("--spacings-mm") && stderr.contains("each spacing once"),
-        "{stderr}"
-    );
-    assert!(!dir.join("specimens").exists(), "a block was generated");
-    assert!(!sweep.exists(), "the sweep's folder was created");
+    for (spacings, expected) in [("30,20,30", "30 twice"), ("30,500", "spacing_m")] {
+        let out = rockcut("sweep", &dir, &["--spacings-mm", spacings, "--out"])
+            .arg(&sweep)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{spacings}: accepted");
+        assert!(stderr.contains(expected), "{spacings}: {stderr}");
+        assert!(
+            !dir.join("specimens").exists(),
+            "{spacings}: a block was generated"
+        );
+        assert!(
+            !sweep.exists(),
+            "{spacings}: the sweep's folder was created"
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

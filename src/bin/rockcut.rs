@@ -741,24 +741,25 @@ fn write_pass_pictures(
     debris: &Debris,
 ) -> Result<(), Error> {
     let groups = picture_groups(sim.particles.len(), debris);
+    let mut first_error = None;
     for ext in ["png", "svg"] {
         let path = dir.join(format!("after_pass_{}.{ext}", k + 1));
-        picture::render_specimen(&path, sim, Some(&groups))?;
+        if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
+            first_error.get_or_insert(e);
+        }
     }
-    Ok(())
+    first_error.map_or(Ok(()), Err)
 }
 
 /// What `rockcut cut` writes of a finished cut besides the pictures after each pass: the
-/// result, the force curves, the particles for ParaView and the final state (for `chips`).
+/// force curves, the particles for ParaView, the final state (for `chips`) and, last, so that
+/// its presence means the rest is there, the result.
 fn write_cut_files(
     dir: &Path,
     result: &LcmResult,
     rig: &CuttingRig,
     wall_time: Duration,
 ) -> Result<(), Error> {
-    let mut summary = cut_summary(result);
-    summary["wall_time_s"] = wall_time.as_secs_f64().into();
-    write_file(&dir.join("cut.json"), &to_json(&summary))?;
     for (k, pass) in result.passes.iter().enumerate() {
         write_csv(
             &dir.join(format!("force_pass_{}.csv", k + 1)),
@@ -791,7 +792,9 @@ fn write_cut_files(
     vtk::write_breaks_vtp(&dir.join("breaks.vtp"), rig.simulation())?;
     let state = dir.join("final_state.bin");
     std::fs::write(&state, rig.to_bytes()).map_err(|e| Error::io(&state, e))?;
-    Ok(())
+    let mut summary = cut_summary(result);
+    summary["wall_time_s"] = wall_time.as_secs_f64().into();
+    write_file(&dir.join("cut.json"), &to_json(&summary))
 }
 
 /// The longest checkpoint interval accepted (minutes): a week.
@@ -1019,24 +1022,25 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
     let mut sweeps = Vec::new();
+    let mut case_files = Vec::new();
     for seed in checked_seeds(&args.seeds)? {
         let block = args.lcm.block_of_seed(&material, seed)?;
         let files = CaseFiles::new(
-            &args.out.join(format!("seed{seed}")),
+            &args.out.join(format!("seed-{seed}")),
             &args.spacings_mm,
             None,
         )?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
-            let sweep = run_sweep(
+            run_sweep(
                 &material,
                 &block,
                 &base,
                 &spacings,
                 args.lcm.threads(),
                 &files,
-            );
-            files.into_result(sweep)
+            )
         })?;
+        case_files.push(files);
         println!("seed {seed} ({} disks):", block.len());
         for r in &sweep.cases {
             print_cut(r);
@@ -1069,11 +1073,18 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
     });
     write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
     print_written(&args.out, started);
-    Ok(())
+    case_files.into_iter().try_for_each(CaseFiles::all_written)
 }
 
 fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
+    // Every case is checked before a block is built (which can take a while).
     case_dirs(&args.out, &args.spacings_mm)?;
+    for &s in &args.spacings_mm {
+        args.lcm.params(s * 1e-3).validate(
+            args.lcm.block_width_mm * 1e-3,
+            args.lcm.block_height_mm * 1e-3,
+        )?;
+    }
     if !args.seeds.is_empty() {
         return run_seeded_sweeps(args);
     }
@@ -1100,7 +1111,7 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         &files,
     );
     bar.finish_and_clear();
-    let sweep = files.into_result(sweep)?;
+    let sweep = sweep?;
     println!(
         "p = {:.1} mm, {} disks, loading-rate scale {}",
         1e3 * sweep.penetration_m,
@@ -1160,45 +1171,61 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         )?;
     }
     print_written(&args.out, started);
-    Ok(())
+    files.all_written()
 }
 
 /// A sweep's files: each case writes what `rockcut cut` writes into its own folder (`s40mm/`
-/// under the sweep's), so `rockcut chips --cut-dir` can count any case again.
+/// under the sweep's), so `rockcut chips --cut-dir` can count any case again. A case whose
+/// files cannot be written does not stop the others or the sweep's summary: its error is
+/// kept and reported after the summary is written.
 struct CaseFiles<'a> {
     dirs: Vec<PathBuf>,
-    started: Vec<Mutex<Option<Instant>>>,
     bar: Option<&'a ProgressBar>,
-    /// The first picture that could not be written: reported once the cases have run.
-    picture_error: Mutex<Option<Error>>,
+    errors: Mutex<Vec<(usize, Error)>>,
 }
 
 impl<'a> CaseFiles<'a> {
-    /// Creates the case folders.
+    /// Creates the case folders, each without the `cut.json` of an earlier run (that file,
+    /// written last, marks a complete folder).
     fn new(out: &Path, spacings_mm: &[f64], bar: Option<&'a ProgressBar>) -> Result<Self, Error> {
         let dirs = case_dirs(out, spacings_mm)?;
         for dir in &dirs {
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            let stale = dir.join("cut.json");
+            match std::fs::remove_file(&stale) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(Error::io(&stale, e));
+                }
+                _ => {}
+            }
         }
         Ok(Self {
-            started: dirs.iter().map(|_| Mutex::new(None)).collect(),
             dirs,
             bar,
-            picture_error: Mutex::new(None),
+            errors: Mutex::new(Vec::new()),
         })
     }
 
-    /// The sweep's result, or the first error, a picture's included.
-    fn into_result<T>(self, sweep: Result<T, Error>) -> Result<T, Error> {
-        let sweep = sweep?;
-        match self
-            .picture_error
-            .into_inner()
-            .unwrap_or_else(|e| e.into_inner())
-        {
-            None => Ok(sweep),
-            Some(e) => Err(e),
+    fn keep(&self, case: usize, e: Error) {
+        let mut errors = self.errors.lock().unwrap_or_else(|e| e.into_inner());
+        errors.push((case, e));
+    }
+
+    /// Every case's files were written, or an error naming each folder that is incomplete.
+    fn all_written(self) -> Result<(), Error> {
+        let mut errors = self.errors.into_inner().unwrap_or_else(|e| e.into_inner());
+        if errors.is_empty() {
+            return Ok(());
         }
+        errors.sort_by_key(|(case, _)| *case);
+        let list: Vec<String> = errors
+            .iter()
+            .map(|(case, e)| format!("{}: {e}", self.dirs[*case].display()))
+            .collect();
+        Err(Error::NoResult(format!(
+            "the sweep ran, but some case files could not be written:\n  {}",
+            list.join("\n  ")
+        )))
     }
 }
 
@@ -1210,8 +1237,8 @@ fn case_dirs(out: &Path, spacings_mm: &[f64]) -> Result<Vec<PathBuf>, Error> {
         if dirs.contains(&dir) {
             return Err(Error::invalid(
                 "--spacings-mm",
-                s,
-                "each spacing once (every case writes its own folder)",
+                format!("{s} twice"),
+                "each spacing once",
             ));
         }
         dirs.push(dir);
@@ -1220,28 +1247,22 @@ fn case_dirs(out: &Path, spacings_mm: &[f64]) -> Result<Vec<PathBuf>, Error> {
 }
 
 impl CaseObserver for CaseFiles<'_> {
-    fn started(&self, case: usize) {
-        *self.started[case].lock().unwrap_or_else(|e| e.into_inner()) = Some(Instant::now());
-    }
-
     fn event(&self, case: usize, event: LcmEvent) {
         if let LcmEvent::PassDone(k, sim, debris) = event {
             if let Err(e) = write_pass_pictures(&self.dirs[case], k, sim, debris) {
-                let mut first = self.picture_error.lock().unwrap_or_else(|e| e.into_inner());
-                first.get_or_insert(e);
+                self.keep(case, e);
             }
         }
     }
 
-    fn finished(&self, case: usize, result: &LcmResult, rig: &CuttingRig) -> rockcut::Result<()> {
-        let started = *self.started[case].lock().unwrap_or_else(|e| e.into_inner());
-        let wall_time = started.map_or(Duration::ZERO, |t| t.elapsed());
-        write_cut_files(&self.dirs[case], result, rig, wall_time)?;
+    fn finished(&self, case: usize, result: &LcmResult, rig: &CuttingRig, wall_time: Duration) {
+        if let Err(e) = write_cut_files(&self.dirs[case], result, rig, wall_time) {
+            self.keep(case, e);
+        }
         if let Some(bar) = self.bar {
             bar.inc(1);
             bar.set_message(format!("s/p {:.1} done", result.s_over_p));
         }
-        Ok(())
     }
 }
 
