@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Benchmark and reproduction run: the paper's Table 2 at its resolution (grain scale 1,
-# ~23,400 disks), two single-threaded cases at a time on the machine's two cores.
+# Benchmark and reproduction run: the paper's Table 2, by default at its resolution (grain
+# scale 1, ~23,400 disks), two single-threaded cases at a time on the machine's two cores.
 #
-#   benches/table2.sh [rate-scale] [extra rockcut-cut flags]
-#                                  (default 12.5; writes results/table2-r<R>/)
+#   benches/table2.sh [rate-scale] [grain-scale] [extra rockcut-cut flags]
+#        (defaults 12.5 and 1; writes results/table2-r<R>/, or results/table2-r<R>-g<G>/
+#         for a grain scale other than 1; e.g. `benches/table2.sh 1 2`: the real disc speed
+#         on the coarser block, about 1.5 h on two cores)
 #
 # Each case writes cut.json (with wall_time_s and steps), the force curves, the pictures and
 # final_state.bin. Particle-steps per second = particles × steps / wall_time_s. Cases save a
@@ -14,17 +16,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-12.5}
-extra=("${@:2}")
+G=${2:-1}
+extra=("${@:3}")
 cargo build --release --quiet
 bin=target/release/rockcut
 out=results/table2-r$R
+[[ $G == 1 ]] || out=$out-g$G
 mkdir -p "$out"
 run() { # penetration-mm spacing-mm
   local dir=$out/p$1-s$2
   [[ -f $dir/cut.json ]] && return
   local resume=()
   [[ -f $dir/checkpoint.bin ]] && resume=(--resume)
-  "$bin" cut --grain-scale 1 --rate-scale "$R" --threads 1 --penetration-mm "$1" \
+  "$bin" cut --grain-scale "$G" --rate-scale "$R" --threads 1 --penetration-mm "$1" \
     --spacing-mm "$2" --specimen-cache specimens --out "$dir" "${extra[@]}" "${resume[@]}" \
     >> "$dir.log" 2>&1
 }
