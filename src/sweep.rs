@@ -60,22 +60,9 @@ pub fn run_sweep(
     workers: usize,
     observer: &dyn CaseObserver,
 ) -> Result<SweepResult> {
-    if spacings_m.is_empty() {
-        return Err(Error::invalid("spacings", "none", "at least one spacing"));
-    }
     if !(1..=256).contains(&workers) {
         return Err(Error::invalid("workers", workers, "1 to 256"));
     }
-    let cases: Vec<LcmParams> = spacings_m
-        .iter()
-        .map(|&s| {
-            let mut p = base.clone();
-            p.spacing_m = s;
-            p.sim.threads = 1;
-            p
-        })
-        .collect();
-    // Reject any bad case before running any.
     let crate::specimen::Shape::Rectangle { width_m, height_m } = specimen.shape else {
         return Err(Error::invalid(
             "specimen.shape",
@@ -83,9 +70,7 @@ pub fn run_sweep(
             "a rectangular block for the LCM",
         ));
     };
-    for c in &cases {
-        c.validate(width_m, height_m)?;
-    }
+    let cases = sweep_cases(base, spacings_m, width_m, height_m)?;
     let pool = WorkerPool::new(workers, "rockcut-sweep")?;
     let results: Vec<Result<LcmResult>> = pool.install(|| {
         cases
@@ -105,6 +90,30 @@ pub fn run_sweep(
         optimum: optimum(&cases),
         cases,
     })
+}
+
+/// The cases of a sweep: `base` at each spacing, single-threaded (a sweep runs cases side by
+/// side), every one checked against the block. Callers that build the block first call this
+/// before, so that a bad spacing is refused before anything slow runs.
+pub fn sweep_cases(
+    base: &LcmParams,
+    spacings_m: &[Real],
+    block_width_m: Real,
+    block_height_m: Real,
+) -> Result<Vec<LcmParams>> {
+    if spacings_m.is_empty() {
+        return Err(Error::invalid("spacings", "none", "at least one spacing"));
+    }
+    spacings_m
+        .iter()
+        .map(|&s| {
+            let mut case = base.clone();
+            case.spacing_m = s;
+            case.sim.threads = 1;
+            case.validate(block_width_m, block_height_m)?;
+            Ok(case)
+        })
+        .collect()
 }
 
 /// One spacing's specific energy averaged over several seeds' blocks.

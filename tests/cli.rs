@@ -1,7 +1,7 @@
 //! The command line's main job on a small coarse block: `rockcut sweep` writes, besides its
 //! summary, each case's folder as `rockcut cut` writes it (the same numbers, also through
-//! `--seeds`), `rockcut chips` counts a sweep case again from its saved state, and a bad
-//! spacing list is refused before anything runs.
+//! `--seeds`, with the scene it was cut with), `rockcut chips` counts a sweep case again from
+//! its saved state, and a bad spacing list or cutter setting is refused before anything runs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -17,26 +17,41 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// `rockcut <command>` on the coarse 8 × 3.5 cm block of the library tests (grains × 2.5,
-/// 200× the real disc's rate), with `extra` flags.
-fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Command {
-    let coarse = [
-        "--grain-scale",
-        "2.5",
-        "--block-width-mm",
-        "80",
-        "--block-height-mm",
-        "35",
-        "--rate-scale",
-        "200",
-    ];
+/// 200× the real disc's rate).
+fn coarse(command: &str, dir: &Path) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
     c.arg(command)
-        .args(coarse)
+        .args([
+            "--grain-scale",
+            "2.5",
+            "--block-width-mm",
+            "80",
+            "--block-height-mm",
+            "35",
+            "--rate-scale",
+            "200",
+        ])
         .arg("--specimen-cache")
-        .arg(dir.join("specimens"))
-        .args(extra);
+        .arg(dir.join("specimens"));
     c
 }
+
+/// `coarse` with the cutter off its defaults (`CUTTER`) and `extra` flags.
+fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Command {
+    let mut c = coarse(command, dir);
+    c.args(CUTTER).args(extra);
+    c
+}
+
+/// Cutter settings off their defaults, which every case must be cut with and record.
+const CUTTER: [&str; 6] = [
+    "--damping",
+    "0.6",
+    "--flank-angle-deg",
+    "25",
+    "--tool-friction",
+    "0.1",
+];
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
@@ -107,6 +122,20 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
             .as_f64()
             .unwrap();
         assert!(wall > 0.0, "{s}: wall time {wall}");
+        // The scene it was cut with: the settings asked for, at the grain scale asked for.
+        let scene = &cut["scene"];
+        assert_eq!(scene["seed"], 3, "{s}");
+        assert_eq!(scene["lcm"]["spacing_m"], case["spacing_m"], "{s}");
+        assert_eq!(scene["lcm"]["sim"]["damping"], 0.6, "{s}");
+        assert_eq!(scene["lcm"]["flank_angle_deg"], 25.0, "{s}");
+        assert_eq!(scene["lcm"]["tool_friction"], 0.1, "{s}");
+        assert_eq!(scene["lcm"]["rate_scale"], 200.0, "{s}");
+        assert_eq!(scene["block_width_mm"], 80.0, "{s}");
+        let radius_max = scene["material"]["radius_max_m"].as_f64().unwrap();
+        assert!(
+            (radius_max - 2.5 * 0.49e-3).abs() < 1e-12,
+            "{s}: {radius_max}"
+        );
     }
 
     // The same case run alone by `rockcut cut`, and in a sweep over seeds, gives the sweep
@@ -188,6 +217,33 @@ fn a_spacing_given_twice_or_out_of_range_is_refused_before_anything_runs() {
             !sweep.exists(),
             "{spacings}: the sweep's folder was created"
         );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_cutter_setting_out_of_range_is_refused_before_anything_runs() {
+    let dir = scratch("cutter");
+    let out = dir.join("cut");
+    for (flag, value, expected) in [
+        ("--damping", "1", "damping"),
+        ("--flank-angle-deg", "85", "flank_angle_deg"),
+        ("--tool-friction", "-0.5", "tool_friction"),
+    ] {
+        let result = coarse("cut", &dir)
+            .arg(format!("{flag}={value}"))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert!(!result.status.success(), "{flag} {value}: accepted");
+        assert!(stderr.contains(expected), "{flag} {value}: {stderr}");
+        assert!(
+            !dir.join("specimens").exists(),
+            "{flag}: a block was generated"
+        );
+        assert!(!out.exists(), "{flag}: the output folder was created");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

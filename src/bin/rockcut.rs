@@ -97,6 +97,16 @@ struct LcmArgs {
     /// Use a constant-speed depth profile at this speed (m/s) instead of the disc kinematics.
     #[arg(long)]
     constant_speed_m_per_s: Option<f64>,
+    /// Flank inclination of the cutter's section from the vertical (degrees, 0 to 80).
+    #[arg(long, default_value_t = 20.0)]
+    flank_angle_deg: f64,
+    /// Friction coefficient between the cutter and the rock (0 to 10).
+    #[arg(long, default_value_t = 0.0)]
+    tool_friction: f64,
+    /// PFC local damping coefficient α during the cut, in [0, 1) (0.7 as in the calibration
+    /// tests; its effect on the cut is in docs/reproduction.md).
+    #[arg(long, default_value_t = 0.7)]
+    damping: f64,
     /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1;
     /// 1 is the real speed). It costs accuracy: at the default the work is about 3× the
     /// unscaled cut's (docs/lcm.md).
@@ -165,6 +175,8 @@ impl LcmArgs {
                     translational_speed_m_per_s: self.translational_speed_m_per_s,
                 },
             },
+            flank_angle_deg: self.flank_angle_deg,
+            tool_friction: self.tool_friction,
             rate_scale: self.rate_scale,
             main_chip_min_ridge_fraction: self.main_chip_min_ridge_fraction,
             chip_max_neck_bonds: self.chip_max_neck_bonds,
@@ -173,6 +185,7 @@ impl LcmArgs {
             ..LcmParams::default()
         };
         p.sim.threads = self.threads();
+        p.sim.damping = self.damping;
         p
     }
 
@@ -675,7 +688,8 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
         ));
     }
-    let checkpoint = Checkpoint::new(&args.out, cut_identity(args, &material, &params));
+    let scene = cut_scene(&args.lcm, args.lcm.run.seed, &material, &params);
+    let checkpoint = Checkpoint::new(&args.out, scene.clone());
     let rig = if args.resume {
         let rig = checkpoint.load(params.sim.threads)?;
         let at = rig.outputs();
@@ -726,7 +740,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
         return Err(e);
     }
     print_cut(&result);
-    write_cut_files(&args.out, &result, &rig, started.elapsed())?;
+    write_cut_files(&args.out, &result, &rig, started.elapsed(), &scene)?;
     // Last: until every result is written the checkpoint can still finish the cut.
     checkpoint.remove()?;
     print_written(&args.out, started);
@@ -759,6 +773,7 @@ fn write_cut_files(
     result: &LcmResult,
     rig: &CuttingRig,
     wall_time: Duration,
+    scene: &serde_json::Value,
 ) -> Result<(), Error> {
     for (k, pass) in result.passes.iter().enumerate() {
         write_csv(
@@ -794,22 +809,30 @@ fn write_cut_files(
     std::fs::write(&state, rig.to_bytes()).map_err(|e| Error::io(&state, e))?;
     let mut summary = cut_summary(result);
     summary["wall_time_s"] = wall_time.as_secs_f64().into();
+    summary["scene"] = scene.clone();
     write_file(&dir.join("cut.json"), &to_json(&summary))
 }
 
 /// The longest checkpoint interval accepted (minutes): a week.
 const MAX_CHECKPOINT_MIN: f64 = 10_080.0;
 
-/// What makes a cut the same cut: a checkpoint is resumed only under the same identity.
-fn cut_identity(args: &CutArgs, material: &Material, params: &LcmParams) -> serde_json::Value {
-    let mut lcm = params.clone();
-    lcm.sim.threads = 0;
+/// Everything that decides a cut's numbers (material at its grain scale, every cut setting,
+/// seed, block); the thread count is left out, as it changes none. `cut.json` carries it, and
+/// a checkpoint is resumed only under the same scene.
+fn cut_scene(
+    lcm: &LcmArgs,
+    seed: u64,
+    material: &Material,
+    params: &LcmParams,
+) -> serde_json::Value {
+    let mut params = params.clone();
+    params.sim.threads = 0;
     serde_json::json!({
         "material": material,
-        "lcm": lcm,
-        "seed": args.lcm.run.seed,
-        "block_width_mm": args.lcm.block_width_mm,
-        "block_height_mm": args.lcm.block_height_mm,
+        "lcm": params,
+        "seed": seed,
+        "block_width_mm": lcm.block_width_mm,
+        "block_height_mm": lcm.block_height_mm,
     })
 }
 
@@ -1013,12 +1036,14 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
 }
 
 /// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
-fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
+fn run_seeded_sweeps(
+    args: &SweepArgs,
+    base: &LcmParams,
+    spacings: &[f64],
+    cases: &[LcmParams],
+    folders: &[String],
+) -> Result<(), Error> {
     let material = args.lcm.material()?;
-    let base = args
-        .lcm
-        .params(args.spacings_mm.first().copied().unwrap_or(40.0) * 1e-3);
-    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
     let mut sweeps = Vec::new();
@@ -1027,15 +1052,16 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
         let block = args.lcm.block_of_seed(&material, seed)?;
         let files = CaseFiles::new(
             &args.out.join(format!("seed-{seed}")),
-            &args.spacings_mm,
+            folders.to_vec(),
+            case_scenes(&args.lcm, seed, &material, cases),
             None,
         )?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
             run_sweep(
                 &material,
                 &block,
-                &base,
-                &spacings,
+                base,
+                spacings,
                 args.lcm.threads(),
                 &files,
             )
@@ -1078,22 +1104,21 @@ fn run_seeded_sweeps(args: &SweepArgs) -> Result<(), Error> {
 
 fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
     // Every case is checked before a block is built (which can take a while).
-    case_dirs(&args.out, &args.spacings_mm)?;
-    for &s in &args.spacings_mm {
-        args.lcm.params(s * 1e-3).validate(
-            args.lcm.block_width_mm * 1e-3,
-            args.lcm.block_height_mm * 1e-3,
-        )?;
-    }
+    let folders = case_folders(&args.spacings_mm)?;
+    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
+    let base = args.lcm.params(spacings.first().copied().unwrap_or(0.04));
+    base.sim.validate()?; // the worker count; sweep_cases checks each case's own
+    let cases = rockcut::sweep::sweep_cases(
+        &base,
+        &spacings,
+        args.lcm.block_width_mm * 1e-3,
+        args.lcm.block_height_mm * 1e-3,
+    )?;
     if !args.seeds.is_empty() {
-        return run_seeded_sweeps(args);
+        return run_seeded_sweeps(args, &base, &spacings, &cases, &folders);
     }
     let material = args.lcm.material()?;
-    let base = args
-        .lcm
-        .params(args.spacings_mm.first().copied().unwrap_or(40.0) * 1e-3);
     let block = args.lcm.block(&material)?;
-    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
     let started = Instant::now();
     let bar = ProgressBar::new(spacings.len() as u64);
     bar.set_style(
@@ -1101,7 +1126,8 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
             .expect("valid template"),
     );
     bar.enable_steady_tick(Duration::from_millis(200));
-    let files = CaseFiles::new(&args.out, &args.spacings_mm, Some(&bar))?;
+    let scenes = case_scenes(&args.lcm, args.lcm.run.seed, &material, &cases);
+    let files = CaseFiles::new(&args.out, folders, scenes, Some(&bar))?;
     let sweep = run_sweep(
         &material,
         &block,
@@ -1180,27 +1206,35 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
 /// kept and reported after the summary is written.
 struct CaseFiles<'a> {
     dirs: Vec<PathBuf>,
+    /// Each case's `cut_scene`, for its `cut.json`.
+    scenes: Vec<serde_json::Value>,
     bar: Option<&'a ProgressBar>,
     errors: Mutex<Vec<(usize, Error)>>,
 }
 
 impl<'a> CaseFiles<'a> {
-    /// Creates the case folders, each without the `cut.json` of an earlier run (that file,
-    /// written last, marks a complete folder).
-    fn new(out: &Path, spacings_mm: &[f64], bar: Option<&'a ProgressBar>) -> Result<Self, Error> {
-        let dirs = case_dirs(out, spacings_mm)?;
+    /// Creates the case folders under `out` (`folders`: their names, from `case_folders`),
+    /// each without the `cut.json` of an earlier run (that file, written last, marks a
+    /// complete folder).
+    fn new(
+        out: &Path,
+        folders: Vec<String>,
+        scenes: Vec<serde_json::Value>,
+        bar: Option<&'a ProgressBar>,
+    ) -> Result<Self, Error> {
+        let dirs: Vec<PathBuf> = folders.into_iter().map(|f| out.join(f)).collect();
         for dir in &dirs {
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
             let stale = dir.join("cut.json");
-            match std::fs::remove_file(&stale) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            if let Err(e) = std::fs::remove_file(&stale) {
+                if e.kind() != std::io::ErrorKind::NotFound {
                     return Err(Error::io(&stale, e));
                 }
-                _ => {}
             }
         }
         Ok(Self {
             dirs,
+            scenes,
             bar,
             errors: Mutex::new(Vec::new()),
         })
@@ -1229,21 +1263,35 @@ impl<'a> CaseFiles<'a> {
     }
 }
 
-/// The folder of each sweep case, refusing a spacing given twice (its folder would be shared).
-fn case_dirs(out: &Path, spacings_mm: &[f64]) -> Result<Vec<PathBuf>, Error> {
-    let mut dirs: Vec<PathBuf> = Vec::new();
+/// The `cut_scene` of each of a sweep's cases on the block of `seed`.
+fn case_scenes(
+    lcm: &LcmArgs,
+    seed: u64,
+    material: &Material,
+    cases: &[LcmParams],
+) -> Vec<serde_json::Value> {
+    cases
+        .iter()
+        .map(|c| cut_scene(lcm, seed, material, c))
+        .collect()
+}
+
+/// The folder name of each sweep case (`s40mm`), refusing a spacing given twice (its folder
+/// would be shared).
+fn case_folders(spacings_mm: &[f64]) -> Result<Vec<String>, Error> {
+    let mut folders: Vec<String> = Vec::new();
     for s in spacings_mm {
-        let dir = out.join(format!("s{s}mm"));
-        if dirs.contains(&dir) {
+        let folder = format!("s{s}mm");
+        if folders.contains(&folder) {
             return Err(Error::invalid(
                 "--spacings-mm",
                 format!("{s} twice"),
                 "each spacing once",
             ));
         }
-        dirs.push(dir);
+        folders.push(folder);
     }
-    Ok(dirs)
+    Ok(folders)
 }
 
 impl CaseObserver for CaseFiles<'_> {
@@ -1256,7 +1304,8 @@ impl CaseObserver for CaseFiles<'_> {
     }
 
     fn finished(&self, case: usize, result: &LcmResult, rig: &CuttingRig, wall_time: Duration) {
-        if let Err(e) = write_cut_files(&self.dirs[case], result, rig, wall_time) {
+        let scene = &self.scenes[case];
+        if let Err(e) = write_cut_files(&self.dirs[case], result, rig, wall_time, scene) {
             self.keep(case, e);
         }
         if let Some(bar) = self.bar {

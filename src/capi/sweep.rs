@@ -114,13 +114,12 @@ pub extern "C" fn rockcut_sweep_run(
         }
         // Every case is checked before the block is built (which can take a while).
         crate::error::check_range("workers", workers as f64, 1.0, 256.0, "1 to 256")?;
-        for &spacing_m in &spacings {
-            let case = crate::scene::lcm::LcmParams {
-                spacing_m,
-                ..scene.lcm.clone()
-            };
-            case.validate(scene.block_width_m, scene.block_height_m)?;
-        }
+        crate::sweep::sweep_cases(
+            &scene.lcm,
+            &spacings,
+            scene.block_width_m,
+            scene.block_height_m,
+        )?;
         let material = scene.material()?;
         let block = scene.block(&material)?;
         let sweep = run_sweep(
