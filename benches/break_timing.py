@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""When and where a cut's bonds broke, against the cutter's depth at that moment.
+
+Usage: benches/break_timing.py CUT_DIR [CUT_DIR ...]   (folders written by `rockcut cut`)
+
+For each pass: its peak force and the depth it came at, and the bonds broken while the cutter
+was going in (by its depth then) and while it was coming out, split into those between the
+two grooves (more than 6 mm inside both passes) and the rest. Reads only what `rockcut cut`
+writes: cut.json, force_pass_1/2.csv and breaks.vtp. Standard library only.
+"""
+import bisect
+import csv
+import json
+import re
+import sys
+
+DEPTH_BINS_MM = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0]
+INSIDE_M = 0.006
+
+
+def data_array(vtp, name):
+    m = re.search(r'Name="%s"[^>]*>(.*?)</DataArray>' % name, vtp, re.S)
+    return m.group(1).split()
+
+
+def breaks(cut_dir):
+    vtp = open(f"{cut_dir}/breaks.vtp").read()
+    times = [float(v) for v in data_array(vtp, "time_s")]
+    pts = re.search(r"<Points>.*?<DataArray[^>]*>(.*?)</DataArray>", vtp, re.S).group(1).split()
+    return [(t, float(pts[3 * i])) for i, t in enumerate(times)]
+
+
+def curve(cut_dir, k):
+    rows = list(csv.DictReader(open(f"{cut_dir}/force_pass_{k}.csv")))
+    return [(float(r["time_s"]), float(r["penetration_m"]), float(r["normal_force_n_per_m"]))
+            for r in rows]
+
+
+def report(cut_dir):
+    cut = json.load(open(f"{cut_dir}/cut.json"))
+    x1, x2 = (p["x_m"] for p in cut["passes"])
+    print(f"{cut_dir}: p {1e3 * cut['penetration_m']:.1f} mm, s {1e3 * cut['spacing_m']:.1f} mm")
+    all_breaks = breaks(cut_dir)
+    curves = [curve(cut_dir, k) for k in (1, 2)]
+    for k, c in enumerate(curves, start=1):
+        times = [q[0] for q in c]
+        deepest = max(range(len(c)), key=lambda i: c[i][1])
+        peak = max(c, key=lambda q: q[2])
+        print(f"  pass {k}: peak force {peak[2] / 1e3:.0f} kN/m at a depth of "
+              f"{1e3 * peak[1]:.2f} mm")
+        going_in = {"between": [0] * len(DEPTH_BINS_MM), "other": [0] * len(DEPTH_BINS_MM)}
+        coming_out = {"between": 0, "other": 0}
+        for t, x in all_breaks:
+            if not times[0] <= t <= times[-1]:
+                continue
+            zone = "between" if x1 + INSIDE_M < x < x2 - INSIDE_M else "other"
+            i = min(bisect.bisect_left(times, t), len(c) - 1)
+            if i <= deepest:
+                depth_mm = 1e3 * c[i][1]
+                b = next((j for j, d in enumerate(DEPTH_BINS_MM) if depth_mm <= d),
+                         len(DEPTH_BINS_MM) - 1)
+                going_in[zone][b] += 1
+            else:
+                coming_out[zone] += 1
+        for zone in ("between", "other"):
+            n = going_in[zone]
+            bins = ", ".join(f"≤{d} mm: {v}" for d, v in zip(DEPTH_BINS_MM, n))
+            print(f"    {zone:7}: going in {sum(n)} ({bins}); coming out {coming_out[zone]}")
+    outside = [t for t, _ in all_breaks if not any(c[0][0] <= t <= c[-1][0] for c in curves)]
+    print(f"  outside both passes: {len(outside)}")
+
+
+for d in sys.argv[1:]:
+    report(d.rstrip("/"))
