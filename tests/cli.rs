@@ -129,6 +129,10 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
         assert_eq!(scene["lcm"]["sim"]["damping"], 0.6, "{s}");
         assert_eq!(scene["lcm"]["flank_angle_deg"], 25.0, "{s}");
         assert_eq!(scene["lcm"]["tool_friction"], 0.1, "{s}");
+        assert_eq!(
+            scene["lcm"]["sim"]["threads"], 0,
+            "{s}: the thread count is no setting"
+        );
         assert_eq!(scene["lcm"]["rate_scale"], 200.0, "{s}");
         assert_eq!(scene["block_width_mm"], 80.0, "{s}");
         let radius_max = scene["material"]["radius_max_m"].as_f64().unwrap();
@@ -224,26 +228,37 @@ fn a_spacing_given_twice_or_out_of_range_is_refused_before_anything_runs() {
 #[test]
 fn a_cutter_setting_out_of_range_is_refused_before_anything_runs() {
     let dir = scratch("cutter");
-    let out = dir.join("cut");
-    for (flag, value, expected) in [
-        ("--damping", "1", "damping"),
-        ("--flank-angle-deg", "85", "flank_angle_deg"),
-        ("--tool-friction", "-0.5", "tool_friction"),
+    let out = dir.join("out");
+    // The library's message names the field and the value (clap's own errors name the flag).
+    for (command, flag, value, expected) in [
+        ("cut", "--damping", "1", "`damping`: 1"),
+        ("cut", "--flank-angle-deg", "85", "`flank_angle_deg`: 85"),
+        ("cut", "--tool-friction", "-0.5", "`tool_friction`: -0.5"),
+        ("sweep", "--damping", "1", "`damping`: 1"),
+        ("sweep", "--threads", "0", "`threads`: 0"),
+        ("sweep", "--seeds", "2,2", "`--seeds`"),
     ] {
-        let result = coarse("cut", &dir)
+        // A spacing that fits the small block, so only the flag under test is wrong.
+        let fits: &[&str] = match command {
+            "sweep" => &["--spacings-mm", "20"],
+            _ => &["--spacing-mm", "20"],
+        };
+        let result = coarse(command, &dir)
+            .args(fits)
             .arg(format!("{flag}={value}"))
             .arg("--out")
             .arg(&out)
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&result.stderr);
-        assert!(!result.status.success(), "{flag} {value}: accepted");
-        assert!(stderr.contains(expected), "{flag} {value}: {stderr}");
+        let case = format!("{command} {flag} {value}");
+        assert!(!result.status.success(), "{case}: accepted");
+        assert!(stderr.contains(expected), "{case}: {stderr}");
         assert!(
             !dir.join("specimens").exists(),
-            "{flag}: a block was generated"
+            "{case}: a block was generated"
         );
-        assert!(!out.exists(), "{flag}: the output folder was created");
+        assert!(!out.exists(), "{case}: the output folder was created");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

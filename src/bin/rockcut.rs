@@ -189,6 +189,11 @@ impl LcmArgs {
         p
     }
 
+    /// The block's width and height (mm).
+    fn block_mm(&self) -> (f64, f64) {
+        (self.block_width_mm, self.block_height_mm)
+    }
+
     /// The block specimen, generated or read from the cache.
     fn block(&self, material: &Material) -> Result<Specimen, Error> {
         self.block_of_seed(material, self.run.seed)
@@ -688,7 +693,7 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
             &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
         ));
     }
-    let scene = cut_scene(&args.lcm, args.lcm.run.seed, &material, &params);
+    let scene = cut_scene(&material, &params, args.lcm.run.seed, args.lcm.block_mm());
     let checkpoint = Checkpoint::new(&args.out, scene.clone());
     let rig = if args.resume {
         let rig = checkpoint.load(params.sim.threads)?;
@@ -817,13 +822,13 @@ fn write_cut_files(
 const MAX_CHECKPOINT_MIN: f64 = 10_080.0;
 
 /// Everything that decides a cut's numbers (material at its grain scale, every cut setting,
-/// seed, block); the thread count is left out, as it changes none. `cut.json` carries it, and
-/// a checkpoint is resumed only under the same scene.
+/// seed, block), the thread count set to 0 as it changes none. `cut.json` carries it, and a
+/// checkpoint is resumed only under the same scene.
 fn cut_scene(
-    lcm: &LcmArgs,
-    seed: u64,
     material: &Material,
     params: &LcmParams,
+    seed: u64,
+    (block_width_mm, block_height_mm): (f64, f64),
 ) -> serde_json::Value {
     let mut params = params.clone();
     params.sim.threads = 0;
@@ -831,8 +836,8 @@ fn cut_scene(
         "material": material,
         "lcm": params,
         "seed": seed,
-        "block_width_mm": lcm.block_width_mm,
-        "block_height_mm": lcm.block_height_mm,
+        "block_width_mm": block_width_mm,
+        "block_height_mm": block_height_mm,
     })
 }
 
@@ -1038,6 +1043,7 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
 /// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
 fn run_seeded_sweeps(
     args: &SweepArgs,
+    seeds: &[u64],
     base: &LcmParams,
     spacings: &[f64],
     cases: &[LcmParams],
@@ -1048,7 +1054,7 @@ fn run_seeded_sweeps(
     let started = Instant::now();
     let mut sweeps = Vec::new();
     let mut case_files = Vec::new();
-    for seed in checked_seeds(&args.seeds)? {
+    for &seed in seeds {
         let block = args.lcm.block_of_seed(&material, seed)?;
         let files = CaseFiles::new(
             &args.out.join(format!("seed-{seed}")),
@@ -1115,7 +1121,8 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         args.lcm.block_height_mm * 1e-3,
     )?;
     if !args.seeds.is_empty() {
-        return run_seeded_sweeps(args, &base, &spacings, &cases, &folders);
+        let seeds = checked_seeds(&args.seeds)?;
+        return run_seeded_sweeps(args, &seeds, &base, &spacings, &cases, &folders);
     }
     let material = args.lcm.material()?;
     let block = args.lcm.block(&material)?;
@@ -1272,7 +1279,7 @@ fn case_scenes(
 ) -> Vec<serde_json::Value> {
     cases
         .iter()
-        .map(|c| cut_scene(lcm, seed, material, c))
+        .map(|c| cut_scene(material, c, seed, lcm.block_mm()))
         .collect()
 }
 
