@@ -98,14 +98,14 @@ struct LcmArgs {
     #[arg(long)]
     constant_speed_m_per_s: Option<f64>,
     /// Flank inclination of the cutter's section from the vertical (degrees, 0 to 80).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = LcmParams::default().flank_angle_deg)]
     flank_angle_deg: f64,
     /// Friction coefficient between the cutter and the rock (0 to 10).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = LcmParams::default().tool_friction)]
     tool_friction: f64,
     /// PFC local damping coefficient α during the cut, in [0, 1) (0.7 as in the calibration
     /// tests; its effect on the cut is in docs/reproduction.md).
-    #[arg(long, default_value_t = 0.7)]
+    #[arg(long, default_value_t = LcmParams::default().sim.damping)]
     damping: f64,
     /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1;
     /// 1 is the real speed). It costs accuracy: at the default the work is about 3× the
