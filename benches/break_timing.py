@@ -14,7 +14,8 @@ import json
 import re
 import sys
 
-DEPTH_BINS_MM = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0]
+# Upper edges of the depth bins; the last takes everything deeper.
+DEPTH_BINS_MM = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0, float("inf")]
 INSIDE_M = 0.006
 
 
@@ -57,14 +58,14 @@ def report(cut_dir):
             i = min(bisect.bisect_left(times, t), len(c) - 1)
             if i <= deepest:
                 depth_mm = 1e3 * c[i][1]
-                b = next((j for j, d in enumerate(DEPTH_BINS_MM) if depth_mm <= d),
-                         len(DEPTH_BINS_MM) - 1)
+                b = next(j for j, d in enumerate(DEPTH_BINS_MM) if depth_mm <= d)
                 going_in[zone][b] += 1
             else:
                 coming_out[zone] += 1
         for zone in ("between", "other"):
             n = going_in[zone]
-            bins = ", ".join(f"≤{d} mm: {v}" for d, v in zip(DEPTH_BINS_MM, n))
+            bins = ", ".join(f"≤{d} mm: {v}" if d != float("inf") else f"deeper: {v}"
+                             for d, v in zip(DEPTH_BINS_MM, n))
             print(f"    {zone:7}: going in {sum(n)} ({bins}); coming out {coming_out[zone]}")
     outside = [t for t, _ in all_breaks if not any(c[0][0] <= t <= c[-1][0] for c in curves)]
     print(f"  outside both passes: {len(outside)}")

@@ -1059,7 +1059,7 @@ fn run_seeded_sweeps(
         let files = CaseFiles::new(
             &args.out.join(format!("seed-{seed}")),
             folders.to_vec(),
-            case_scenes(&args.lcm, seed, &material, cases),
+            case_scenes(&material, cases, seed, args.lcm.block_mm()),
             None,
         )?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
@@ -1133,7 +1133,7 @@ fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
             .expect("valid template"),
     );
     bar.enable_steady_tick(Duration::from_millis(200));
-    let scenes = case_scenes(&args.lcm, args.lcm.run.seed, &material, &cases);
+    let scenes = case_scenes(&material, &cases, args.lcm.run.seed, args.lcm.block_mm());
     let files = CaseFiles::new(&args.out, folders, scenes, Some(&bar))?;
     let sweep = run_sweep(
         &material,
@@ -1272,14 +1272,14 @@ impl<'a> CaseFiles<'a> {
 
 /// The `cut_scene` of each of a sweep's cases on the block of `seed`.
 fn case_scenes(
-    lcm: &LcmArgs,
-    seed: u64,
     material: &Material,
     cases: &[LcmParams],
+    seed: u64,
+    block_mm: (f64, f64),
 ) -> Vec<serde_json::Value> {
     cases
         .iter()
-        .map(|c| cut_scene(material, c, seed, lcm.block_mm()))
+        .map(|c| cut_scene(material, c, seed, block_mm))
         .collect()
 }
 
