@@ -11,7 +11,7 @@ use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{Real, Vec2};
-use crate::scene::cutter::{Pass, Profile, outline};
+use crate::scene::cutter::{Pass, Profile, Section};
 use crate::scene::lcm::{ForcePoint, LcmParams, PassResult};
 use crate::scene::toughness::count_modes;
 use crate::sim::Simulation;
@@ -21,17 +21,14 @@ use serde::{Deserialize, Serialize};
 
 const STATE: blob::Kind = blob::Kind {
     magic: b"RCUTRIG\0",
-    version: 5,
+    version: 6,
     what: "cutting rig state",
 };
 
 /// The cutter's section and contact properties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Tool {
-    tip_width_m: Real,
-    flank_angle_rad: Real,
-    /// Flank height above the tip.
-    height_m: Real,
+    section: Section,
     friction: Real,
 }
 
@@ -211,9 +208,7 @@ impl CuttingRig {
         let anchored = anchored_particles(&sim, material);
         let mut rig = CuttingRig {
             tool: Tool {
-                tip_width_m: params.tip_width_m,
-                flank_angle_rad: params.flank_angle_deg.to_radians(),
-                height_m: params.tool_height_m(),
+                section: params.section(),
                 friction: params.tool_friction,
             },
             block_width_m: width_m,
@@ -245,8 +240,7 @@ impl CuttingRig {
     /// (≤ 0: above it). A cutter in the rock must first be lifted out (penetration ≤ 0); moving
     /// it ends its pass, and the next pass starts at `x_m`. The same position: no change.
     pub fn set_lateral_position(&mut self, x_m: Real) -> Result<()> {
-        let half =
-            0.5 * self.tool.tip_width_m + self.tool.height_m * self.tool.flank_angle_rad.tan();
+        let half = self.tool.section.half_reach_m();
         check_range(
             "lateral_position_m",
             x_m,
@@ -557,17 +551,15 @@ impl CuttingRig {
             let dt = self.sim.dt();
             if let Some(cutter) = self.cutter {
                 let depth = depth_at(self.sim.time_s(), dt);
-                if !(depth.is_finite() && depth < self.tool.height_m) {
+                let height_m = self.tool.section.height_m;
+                if !(depth.is_finite() && depth < height_m) {
                     return Err(Error::invalid(
                         "penetration_m",
                         depth,
-                        &format!(
-                            "finite and less than the flank height {} m",
-                            self.tool.height_m
-                        ),
+                        &format!("finite and less than the flank height {height_m} m"),
                     ));
                 }
-                let tip = self.sim.walls[cutter.first_wall + 1].a.y;
+                let tip = self.tip_y(cutter);
                 let target = cutter.surface_y - depth;
                 let velocity = Vec2::new(0.0, (target - tip) / dt);
                 for wall in &mut self.sim.walls[cutter.first_wall..] {
@@ -593,7 +585,10 @@ impl CuttingRig {
 
     /// Adds the force of this step to the active pass's curve; the new point, if one is due.
     fn record(&mut self, force: Real) -> Option<ForcePoint> {
-        let (Some(cutter), Some(record)) = (self.cutter, self.passes.last_mut()) else {
+        let tip_y = self.cutter.map(|c| self.tip_y(c));
+        let (Some(cutter), Some(tip_y), Some(record)) =
+            (self.cutter, tip_y, self.passes.last_mut())
+        else {
             return None;
         };
         record.force_sum += force;
@@ -601,7 +596,7 @@ impl CuttingRig {
         if record.force_steps == self.record_every_steps {
             let point = ForcePoint {
                 time_s: self.sim.time_s(),
-                penetration_m: cutter.surface_y - self.sim.walls[cutter.first_wall + 1].a.y,
+                penetration_m: cutter.surface_y - tip_y,
                 normal_force_n_per_m: record.force_sum / record.force_steps as Real,
             };
             let result = &mut record.result;
@@ -613,6 +608,14 @@ impl CuttingRig {
             return Some(point);
         }
         None
+    }
+
+    /// Height of the cutter's lowest point, its tip (m).
+    fn tip_y(&self, cutter: ActiveCutter) -> Real {
+        self.sim.walls[cutter.first_wall..]
+            .iter()
+            .map(|w| w.a.y.min(w.b.y))
+            .fold(Real::INFINITY, Real::min)
     }
 
     /// Vertical force of the rock on the active cutter (N per m depth); 0 without a cutter.
@@ -639,15 +642,11 @@ impl CuttingRig {
         let tool = self.tool;
         let first_wall = self.sim.walls.len();
         let (kn, ks) = (self.sim.material.kn(), self.sim.material.ks());
-        for (a, b) in outline(
-            x,
-            surface - self.penetration_m,
-            tool.tip_width_m,
-            tool.flank_angle_rad,
-            tool.height_m,
-        ) {
-            self.sim
-                .add_wall(Wall::new("cutter", a, b, kn, ks, tool.friction))?;
+        // One convex body per pass, so a grain at an edge is pushed by one face.
+        let body = self.passes.len() as u32;
+        for (a, b) in tool.section.outline(x, surface - self.penetration_m) {
+            let face = Wall::new("cutter", a, b, kn, ks, tool.friction).in_convex_body(body);
+            self.sim.add_wall(face)?;
         }
         self.cutter = Some(ActiveCutter {
             first_wall,
@@ -700,7 +699,7 @@ impl CuttingRig {
     fn attached_rock_top(&self, x: Real) -> Option<Real> {
         let p = &self.sim.particles;
         let attached = attached_particles(p.len(), intact_bonds(&self.sim), &self.anchored);
-        let half = 0.5 * self.tool.tip_width_m;
+        let half = 0.5 * self.tool.section.tip_width_m;
         let top = p
             .pos
             .iter()
@@ -720,23 +719,19 @@ impl CuttingRig {
     fn clear_of_particles(&self, x: Real, rock_top: Real) -> Real {
         let (p, tool) = (&self.sim.particles, self.tool);
         let deepest_overlap = |tip_y: Real| {
-            let walls: Vec<Wall> = outline(
-                x,
-                tip_y,
-                tool.tip_width_m,
-                tool.flank_angle_rad,
-                tool.height_m,
-            )
-            .into_iter()
-            .map(|(a, b)| Wall::new("cutter", a, b, 0.0, 0.0, 0.0))
-            .collect();
+            let walls: Vec<Wall> = tool
+                .section
+                .outline(x, tip_y)
+                .into_iter()
+                .map(|(a, b)| Wall::new("cutter", a, b, 0.0, 0.0, 0.0))
+                .collect();
             p.pos
                 .iter()
                 .zip(&p.radius)
                 .flat_map(|(c, r)| walls.iter().map(move |w| r - w.distance(*c)))
                 .fold(0.0, Real::max)
         };
-        let reach = 0.5 * tool.tip_width_m + tool.height_m * tool.flank_angle_rad.tan();
+        let reach = tool.section.half_reach_m();
         let above_all = p
             .pos
             .iter()

@@ -24,7 +24,7 @@ use crate::math::{Real, Vec2, perp};
 use crate::neighbor::{Incidence, candidate_pairs, candidate_wall_pairs};
 use crate::particles::Particles;
 use crate::pool::WorkerPool;
-use crate::wall::{Wall, WallContact, update_wall_contact};
+use crate::wall::{Wall, WallContact, acts, update_wall_contact};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -35,7 +35,7 @@ const CHUNK: usize = 1024;
 /// Bytes that open a serialized simulation, and the format version after them.
 const STATE: blob::Kind = blob::Kind {
     magic: b"RCUTSIM\0",
-    version: 1,
+    version: 2,
     what: "simulation state",
 };
 
@@ -595,12 +595,15 @@ impl Simulation {
                 count[j] += 1;
             }
         }
-        for wc in &self.wall_contacts {
-            let k = wc.particle as usize;
-            let w = &self.walls[wc.wall as usize];
-            if w.distance(p.pos[k]) < p.radius[k] {
-                count[k] += 1;
-            }
+        for run in self.wall_contacts.chunk_by(|a, b| a.particle == b.particle) {
+            let k = run[0].particle as usize;
+            let overlaps: Vec<Real> = run
+                .iter()
+                .map(|wc| p.radius[k] - self.walls[wc.wall as usize].distance(p.pos[k]))
+                .collect();
+            count[k] += (0..run.len())
+                .filter(|&c| overlaps[c] > 0.0 && acts(run, &self.walls, &overlaps, c))
+                .count() as u32;
         }
         count
     }
@@ -720,33 +723,59 @@ impl Simulation {
         total
     }
 
-    /// Particle–wall contact forces (few: serial), and each wall's total force.
+    /// Particle–wall contact forces (few: serial), and each wall's total force. A particle's
+    /// contacts are taken together, so that it touches a convex body on one face only.
     fn compute_wall_forces(&mut self, dt: Real) -> ContactSums {
-        let p = &self.particles;
+        let (p, walls) = (&self.particles, &self.walls);
         let mut sums = ContactSums::default();
-        self.derived
-            .wall_forces
-            .resize(self.wall_contacts.len(), WallForce::default());
+        let out = &mut self.derived.wall_forces;
+        out.clear();
+        out.resize(self.wall_contacts.len(), WallForce::default());
         let wall_force = &mut self.derived.wall_totals;
         wall_force.clear();
-        wall_force.resize(self.walls.len(), Vec2::zeros());
-        for (wc, out) in self
+        wall_force.resize(walls.len(), Vec2::zeros());
+        let (mut kins, mut overlaps) = (Vec::new(), Vec::new());
+        let mut first = 0;
+        for run in self
             .wall_contacts
-            .iter_mut()
-            .zip(self.derived.wall_forces.iter_mut())
+            .chunk_by_mut(|a, b| a.particle == b.particle)
         {
-            let k = wc.particle as usize;
-            let wall = &self.walls[wc.wall as usize];
+            let k = run[0].particle as usize;
             let r = p.radius[k];
-            let kin = wall.kinematics(p.pos[k], r, p.vel[k], p.spin[k]);
-            let o = update_wall_contact(wall, &mut wc.shear_force, &kin, dt);
-            let f = kin.normal * o.normal_force + perp(kin.normal) * o.shear_force;
-            *out = WallForce {
-                on_particle: f,
-                moment: -r * o.shear_force,
-            };
-            wall_force[wc.wall as usize] -= f;
-            add_energies(&mut sums, &o);
+            kins.clear();
+            kins.extend(
+                run.iter()
+                    .map(|wc| walls[wc.wall as usize].kinematics(p.pos[k], r, p.vel[k], p.spin[k])),
+            );
+            overlaps.clear();
+            overlaps.extend(kins.iter().map(|kin| kin.overlap));
+            for c in 0..run.len() {
+                if !acts(run, walls, &overlaps, c) {
+                    continue;
+                }
+                let wall = &walls[run[c].wall as usize];
+                let kin = &kins[c];
+                let o = update_wall_contact(wall, &mut run[c].shear_force, kin, dt);
+                let f = kin.normal * o.normal_force + perp(kin.normal) * o.shear_force;
+                out[first + c] = WallForce {
+                    on_particle: f,
+                    moment: -r * o.shear_force,
+                };
+                wall_force[run[c].wall as usize] -= f;
+                add_energies(&mut sums, &o);
+                // Every face of a body holds the body's one shear force, so it carries on when
+                // another face becomes the closest. A face enters the candidates a skin before
+                // it can touch, so it has taken the shear by then.
+                if let Some(body) = wall.convex_body {
+                    let shear = run[c].shear_force;
+                    for other in run.iter_mut() {
+                        if walls[other.wall as usize].convex_body == Some(body) {
+                            other.shear_force = shear;
+                        }
+                    }
+                }
+            }
+            first += run.len();
         }
         for (w, f) in self.walls.iter_mut().zip(wall_force.iter()) {
             w.record_force(*f);

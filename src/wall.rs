@@ -7,6 +7,11 @@ use serde::{Deserialize, Serialize};
 
 /// A rigid segment from `a` to `b` (m) that moves with `velocity` (m/s), set by the scene
 /// between steps. Both sides and the rounded ends push particles away.
+///
+/// Segments that share a `convex_body` are the faces of one convex rigid outline (a cutter's
+/// flanks and tip): a particle touches such a body at one point, on its closest face. Without
+/// that, a grain at the joint of two faces would be pushed by both, twice the force of a grain
+/// on a face.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     pub name: String,
@@ -18,6 +23,8 @@ pub struct Wall {
     /// Shear contact stiffness against particles (N/m per m depth).
     pub ks: Real,
     pub friction: Real,
+    /// The convex outline this segment is a face of; `None`: a wall on its own.
+    pub convex_body: Option<u32>,
     /// Force the particles exert on the wall at the last step (N per m depth).
     pub force: Vec2,
     /// Work done by the wall on the particles so far (J per m depth).
@@ -39,10 +46,19 @@ impl Wall {
             kn,
             ks,
             friction,
+            convex_body: None,
             force: Vec2::zeros(),
             work: 0.0,
             last_displacement: Vec2::zeros(),
             previous_force: Vec2::zeros(),
+        }
+    }
+
+    /// The same wall as a face of convex body `id`.
+    pub fn in_convex_body(self, id: u32) -> Self {
+        Wall {
+            convex_body: Some(id),
+            ..self
         }
     }
 
@@ -102,6 +118,21 @@ pub struct WallContact {
     pub particle: u32,
     pub wall: u32,
     pub shear_force: Real,
+}
+
+/// Whether contact `c` of one particle's wall contacts (`run`, with the `overlap` of each)
+/// pushes: always for a wall on its own; for a face of a convex body, only when no other face
+/// of that body overlaps the particle more (the lower wall index wins a tie).
+pub(crate) fn acts(run: &[WallContact], walls: &[Wall], overlap: &[Real], c: usize) -> bool {
+    let Some(body) = walls[run[c].wall as usize].convex_body else {
+        return true;
+    };
+    run.iter().enumerate().all(|(o, other)| {
+        o == c
+            || walls[other.wall as usize].convex_body != Some(body)
+            || overlap[o] < overlap[c]
+            || (overlap[o] == overlap[c] && o > c)
+    })
 }
 
 /// The unbonded linear + slip law of a particle against a wall.

@@ -44,13 +44,15 @@ fn rockcut(command: &str, dir: &Path, extra: &[&str]) -> Command {
 }
 
 /// Cutter settings off their defaults, which every case must be cut with and record.
-const CUTTER: [&str; 6] = [
+const CUTTER: [&str; 8] = [
     "--damping",
     "0.6",
     "--flank-angle-deg",
     "25",
     "--tool-friction",
     "0.1",
+    "--edge-radius-mm",
+    "1.5",
 ];
 
 fn json(path: &Path) -> serde_json::Value {
@@ -129,6 +131,7 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
         assert_eq!(scene["lcm"]["sim"]["damping"], 0.6, "{s}");
         assert_eq!(scene["lcm"]["flank_angle_deg"], 25.0, "{s}");
         assert_eq!(scene["lcm"]["tool_friction"], 0.1, "{s}");
+        assert_eq!(scene["lcm"]["edge_radius_m"], 1.5e-3, "{s}");
         assert_eq!(
             scene["lcm"]["sim"]["threads"], 0,
             "{s}: the thread count is no setting"
@@ -234,6 +237,7 @@ fn a_cutter_setting_out_of_range_is_refused_before_anything_runs() {
         ("cut", "--damping", "1", "`damping`: 1"),
         ("cut", "--flank-angle-deg", "85", "`flank_angle_deg`: 85"),
         ("cut", "--tool-friction", "-0.5", "`tool_friction`: -0.5"),
+        ("cut", "--edge-radius-mm", "7", "`edge_radius_m`: 0.007"),
         ("sweep", "--damping", "1", "`damping`: 1"),
         ("sweep", "--threads", "0", "`threads`: 0"),
         ("sweep", "--seeds", "2,2", "`--seeds`"),

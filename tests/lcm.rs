@@ -65,6 +65,39 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
     assert_eq!(one, two, "1 and 2 threads must give identical results");
 }
 
+/// A cutter with edges rounded to 2 mm reaches the penetration with its flat, closes the
+/// energy balance as the sharp one does, is deterministic across thread counts, and does cut
+/// differently from the sharp cutter.
+#[test]
+fn a_cutter_with_rounded_edges_balances_energy_and_is_deterministic() {
+    let rounded = |threads| {
+        let p = LcmParams {
+            edge_radius_m: 0.002,
+            ..params(threads)
+        };
+        run_lcm(&coarse_basalt(), coarse_block(), &p, &mut |_| {})
+            .unwrap()
+            .0
+    };
+    let one = rounded(1);
+    for pass in &one.passes {
+        let deepest = pass
+            .curve
+            .iter()
+            .map(|q| q.penetration_m)
+            .fold(0.0, f64::max);
+        assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
+    }
+    assert!(
+        one.run.energy_balance_error < 0.01,
+        "{}",
+        one.run.energy_balance_error
+    );
+    assert_eq!(one, rounded(2), "1 and 2 threads must give identical results");
+    let sharp = run(1);
+    assert_ne!(one.passes[0].work_j_per_m, sharp.passes[0].work_j_per_m);
+}
+
 /// A cut saved part-way through either pass and resumed (on another thread count) ends with
 /// exactly the numbers of the cut run in one go, and so does the cut run in pieces.
 #[test]
@@ -291,6 +324,16 @@ fn bad_scene_values_are_rejected_before_running() {
         },
         "freeze_below_m",
     );
+    // The 8.4 mm tip at 20° takes edges of up to 6.0 mm.
+    for edge_radius_m in [-1e-4, 0.0061, f64::NAN] {
+        check(
+            LcmParams {
+                edge_radius_m,
+                ..params(1)
+            },
+            "edge_radius_m",
+        );
+    }
 }
 
 #[test]

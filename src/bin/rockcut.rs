@@ -100,6 +100,10 @@ struct LcmArgs {
     /// Flank inclination of the cutter's section from the vertical (degrees, 0 to 80).
     #[arg(long, default_value_t = LcmParams::default().flank_angle_deg)]
     flank_angle_deg: f64,
+    /// Radius of the edges where the tip meets the flanks (mm; 0: sharp, the paper's cutter;
+    /// at most 6.0 mm for the 8.4 mm tip at 20°).
+    #[arg(long, default_value_t = LcmParams::default().edge_radius_m * 1e3)]
+    edge_radius_mm: f64,
     /// Friction coefficient between the cutter and the rock (0 to 10).
     #[arg(long, default_value_t = LcmParams::default().tool_friction)]
     tool_friction: f64,
@@ -176,6 +180,7 @@ impl LcmArgs {
                 },
             },
             flank_angle_deg: self.flank_angle_deg,
+            edge_radius_m: self.edge_radius_mm * 1e-3,
             tool_friction: self.tool_friction,
             rate_scale: self.rate_scale,
             main_chip_min_ridge_fraction: self.main_chip_min_ridge_fraction,

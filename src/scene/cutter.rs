@@ -138,27 +138,70 @@ impl Pass {
     }
 }
 
-/// The outline of the cutter's section as segments, tip centred at `x` and at height `y_tip`:
-/// a flat tip of width `tip_width_m`, and flanks rising outwards at `flank_angle_rad` from the
-/// vertical up to `height_m` above the tip.
-pub fn outline(
-    x: Real,
-    y_tip: Real,
-    tip_width_m: Real,
-    flank_angle_rad: Real,
-    height_m: Real,
-) -> Vec<(Vec2, Vec2)> {
-    let half = 0.5 * tip_width_m;
-    let spread = height_m * flank_angle_rad.tan();
-    let left_top = Vec2::new(x - half - spread, y_tip + height_m);
-    let left_tip = Vec2::new(x - half, y_tip);
-    let right_tip = Vec2::new(x + half, y_tip);
-    let right_top = Vec2::new(x + half + spread, y_tip + height_m);
-    vec![
-        (left_top, left_tip),
-        (left_tip, right_tip),
-        (right_tip, right_top),
-    ]
+/// Facets that approximate each rounded edge of the tip. With the faces of one convex body
+/// (`Wall::convex_body`) a grain touches one facet; 8 over the 70° an edge turns at the default
+/// flank angle put the facets within 0.3 % of the edge radius of the arc.
+const EDGE_FACETS: usize = 8;
+
+/// The cutter's section: a tip of width `tip_width_m` (between the flank lines at the tip's
+/// level), flanks rising outwards at `flank_angle_rad` from the vertical up to `height_m`
+/// above the tip, and the two edges where tip and flanks meet rounded to `edge_radius_m`
+/// (0: sharp, the paper's cutter).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    pub tip_width_m: Real,
+    pub flank_angle_rad: Real,
+    pub edge_radius_m: Real,
+    pub height_m: Real,
+}
+
+impl Section {
+    /// How much an edge turns, from the tip's direction to the flank's.
+    fn edge_turn_rad(&self) -> Real {
+        0.5 * std::f64::consts::PI - self.flank_angle_rad
+    }
+
+    /// The largest edge radius the tip takes: the two roundings then meet in the middle.
+    pub fn max_edge_radius_m(&self) -> Real {
+        0.5 * self.tip_width_m / (0.5 * self.edge_turn_rad()).tan()
+    }
+
+    /// Half the width of the section at the top of its flanks.
+    pub fn half_reach_m(&self) -> Real {
+        0.5 * self.tip_width_m + self.height_m * self.flank_angle_rad.tan()
+    }
+
+    /// The outline as segments, left flank to right flank, tip centred at `x` and at height
+    /// `y_tip`; a segment of no length (the flat of a fully rounded tip) is left out.
+    pub fn outline(&self, x: Real, y_tip: Real) -> Vec<(Vec2, Vec2)> {
+        let turn = self.edge_turn_rad();
+        let along_flank = Vec2::new(self.flank_angle_rad.sin(), self.flank_angle_rad.cos());
+        let corner = Vec2::new(x + 0.5 * self.tip_width_m, y_tip);
+        let tangent = self.edge_radius_m * (0.5 * turn).tan();
+        let centre = corner + Vec2::new(-tangent, self.edge_radius_m);
+        // The right half, from the middle of the tip up the right flank.
+        let mut right = vec![corner - Vec2::new(tangent, 0.0)];
+        if self.edge_radius_m > 0.0 {
+            right.extend((1..EDGE_FACETS).map(|k| {
+                let a = turn * k as Real / EDGE_FACETS as Real;
+                centre + Vec2::new(a.sin(), -a.cos()) * self.edge_radius_m
+            }));
+            right.push(corner + along_flank * tangent);
+        }
+        right.push(corner + Vec2::new(self.height_m * self.flank_angle_rad.tan(), self.height_m));
+        let mirror = |v: &Vec2| Vec2::new(2.0 * x - v.x, v.y);
+        let points: Vec<Vec2> = right
+            .iter()
+            .rev()
+            .map(mirror)
+            .chain(right.iter().copied())
+            .collect();
+        points
+            .windows(2)
+            .map(|w| (w[0], w[1]))
+            .filter(|(a, b)| (a - b).norm() > 1e-9 * self.tip_width_m)
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -268,13 +311,62 @@ mod tests {
         );
     }
 
+    fn section(edge_radius_m: Real) -> Section {
+        Section {
+            tip_width_m: 0.0084,
+            flank_angle_rad: 20f64.to_radians(),
+            edge_radius_m,
+            height_m: 0.0164,
+        }
+    }
+
     #[test]
     fn outline_is_a_flat_tip_with_flanks() {
-        let segments = outline(0.1, -0.001, 0.0084, 0.35, 0.01);
+        let segments = section(0.0).outline(0.1, -0.001);
         assert_eq!(segments.len(), 3);
         let tip = segments[1];
         assert!(((tip.1.x - tip.0.x) - 0.0084).abs() < 1e-12);
         assert_eq!(tip.0.y, -0.001);
         assert!(segments[0].0.x < tip.0.x && segments[2].1.x > tip.1.x);
+        let top = segments[2].1;
+        assert!((top.x - (0.1 + section(0.0).half_reach_m())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rounded_edges_are_arcs_tangent_to_tip_and_flanks() {
+        let s = section(0.002);
+        let segments = s.outline(0.1, -0.001);
+        assert_eq!(segments.len(), 3 + 2 * EDGE_FACETS);
+        // A closed chain, symmetric about x, lowest along the flat tip.
+        for w in segments.windows(2) {
+            assert_eq!(w[0].1, w[1].0);
+        }
+        let tip = segments[EDGE_FACETS + 1];
+        assert_eq!((tip.0.y, tip.1.y), (-0.001, -0.001));
+        assert!((tip.0.x + tip.1.x - 0.2).abs() < 1e-12);
+        let tangent = 0.002 * (35f64.to_radians()).tan();
+        assert!(((tip.1.x - tip.0.x) - (0.0084 - 2.0 * tangent)).abs() < 1e-12);
+        // Every arc point lies on the circle of the edge radius, and the chain turns one way
+        // (convex): each facet's direction is rotated anticlockwise from the previous one.
+        let centre = Vec2::new(tip.1.x, -0.001 + 0.002);
+        for (a, _) in &segments[EDGE_FACETS + 2..2 * EDGE_FACETS + 2] {
+            assert!(((a - centre).norm() - 0.002).abs() < 1e-12);
+        }
+        for w in segments.windows(2) {
+            let (d0, d1) = (w[0].1 - w[0].0, w[1].1 - w[1].0);
+            assert!(d0.x * d1.y - d0.y * d1.x > 0.0);
+        }
+        // The flank keeps its direction.
+        let flank = segments.last().unwrap();
+        let d = flank.1 - flank.0;
+        assert!((d.x / d.y - 20f64.to_radians().tan()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_largest_edge_radius_leaves_no_flat() {
+        let s = section(section(0.0).max_edge_radius_m());
+        let segments = s.outline(0.0, 0.0);
+        assert_eq!(segments.len(), 2 + 2 * EDGE_FACETS);
+        assert!(segments.iter().all(|(a, b)| (a - b).norm() > 1e-6));
     }
 }

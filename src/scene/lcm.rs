@@ -4,7 +4,7 @@
 //! bonds, the chips and the specific energy.
 
 use super::RunSummary;
-use super::cutter::{Pass, Profile};
+use super::cutter::{Pass, Profile, Section};
 use crate::chips::Debris;
 use crate::chips::MainChipRule;
 use crate::error::{Error, Result, check_range};
@@ -28,6 +28,9 @@ pub struct LcmParams {
     pub tip_width_m: Real,
     /// Flank inclination from the vertical (degrees).
     pub flank_angle_deg: Real,
+    /// Radius of the two edges where the tip meets the flanks (m); 0: sharp, as the paper's.
+    /// The tip width stays the width between the flank lines at the tip's level.
+    pub edge_radius_m: Real,
     pub profile: Profile,
     /// Loading-rate scaling: each pass runs this many times faster than the real disc (≥ 1).
     pub rate_scale: Real,
@@ -66,6 +69,7 @@ impl Default for LcmParams {
             first_pass_x_m: None,
             tip_width_m: 0.0084,
             flank_angle_deg: 20.0,
+            edge_radius_m: 0.0,
             profile: Profile::paper_disc(),
             rate_scale: 25.0,
             tool_friction: 0.0,
@@ -126,6 +130,15 @@ impl LcmParams {
             80.0,
             "0 to 80 degrees from the vertical",
         )?;
+        let section = self.section();
+        let max_edge = section.max_edge_radius_m();
+        check_range(
+            "edge_radius_m",
+            self.edge_radius_m,
+            0.0,
+            max_edge,
+            &format!("0 to {max_edge:.5} m (the two roundings meet in the middle of the tip)"),
+        )?;
         if !(self.spacing_m.is_finite() && self.spacing_m >= self.tip_width_m) {
             return Err(Error::invalid(
                 "spacing_m",
@@ -134,7 +147,7 @@ impl LcmParams {
             ));
         }
         let (x1, x2) = self.pass_positions(block_width_m);
-        let half = 0.5 * self.tip_width_m + self.tool_height_m() * self.flank_angle().tan();
+        let half = section.half_reach_m();
         if !(x1 - half >= 0.0 && x2 + half <= block_width_m) {
             return Err(Error::invalid(
                 "first_pass_x_m / spacing_m",
@@ -208,8 +221,14 @@ impl LcmParams {
         }
     }
 
-    fn flank_angle(&self) -> Real {
-        self.flank_angle_deg.to_radians()
+    /// The cutter's section.
+    pub fn section(&self) -> Section {
+        Section {
+            tip_width_m: self.tip_width_m,
+            flank_angle_rad: self.flank_angle_deg.to_radians(),
+            edge_radius_m: self.edge_radius_m,
+            height_m: self.tool_height_m(),
+        }
     }
 
     /// Flank height above the tip: deeper than the cut, so the rock never reaches its top.
