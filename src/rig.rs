@@ -520,10 +520,15 @@ impl CuttingRig {
         };
         let mut rig: CuttingRig = STATE.decode(bytes)?;
         rig.sim.after_deserialize(threads)?;
-        let walls = rig.sim.walls.len();
-        let cutter_ok = rig
-            .cutter
-            .is_none_or(|c| c.first_wall == rig.fixed_walls && walls > c.first_wall + 1);
+        let faces = rig.tool.section.outline(0.0, 0.0).len();
+        let walls = &rig.sim.walls;
+        let cutter_ok = rig.cutter.is_none_or(|c| {
+            c.first_wall == rig.fixed_walls
+                && walls.len() == c.first_wall + faces
+                && walls[c.first_wall..].iter().all(|w| {
+                    w.convex_body.is_some() && w.convex_body == walls[c.first_wall].convex_body
+                })
+        });
         if rig.anchored.len() != rig.sim.particles.len() || !cutter_ok {
             return Err(bad("inconsistent rig and simulation"));
         }
@@ -837,19 +842,11 @@ fn intact_bonds(sim: &Simulation) -> impl Iterator<Item = (u32, u32)> + '_ {
         .map(|c| (c.i, c.j))
 }
 
-/// A saved cut's final state and the base its chips are counted against, told apart by their
-/// magic bytes: the rig's state (what `rockcut cut` writes as `final_state.bin`), or a bare
-/// simulation state (cuts saved by earlier versions, whose walls pressed on the block and so
-/// still hold the base they started with).
+/// A saved cut's final state (what `rockcut cut` writes as `final_state.bin`) and the base its
+/// chips are counted against.
 pub fn saved_cut_state(bytes: &[u8]) -> Result<(Simulation, Vec<bool>)> {
-    if bytes.starts_with(STATE.magic) {
-        let rig = CuttingRig::from_bytes(bytes, 1)?;
-        let anchored = rig.anchored;
-        return Ok((rig.sim, anchored));
-    }
-    let sim = Simulation::from_bytes(bytes, 1)?;
-    let anchored = anchored_particles(&sim, &sim.material);
-    Ok((sim, anchored))
+    let rig = CuttingRig::from_bytes(bytes, 1)?;
+    Ok((rig.sim, rig.anchored))
 }
 
 /// Particles held by the fixed walls: within a tenth of their radius of the bottom or a side.

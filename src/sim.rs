@@ -413,10 +413,34 @@ impl Simulation {
                 count[j] += 1;
             }
         }
+        // A convex body pushes with one face at a time: its stiffest face counts, once.
         let mut wall_k = vec![0.0; p.len()];
-        for wc in &self.wall_contacts {
-            let w = &self.walls[wc.wall as usize];
-            wall_k[wc.particle as usize] += w.kn.max(2.0 * w.ks);
+        for run in self.wall_contacts.chunk_by(|a, b| a.particle == b.particle) {
+            let stiffness = |wc: &WallContact| {
+                let w = &self.walls[wc.wall as usize];
+                w.kn.max(2.0 * w.ks)
+            };
+            wall_k[run[0].particle as usize] = run
+                .iter()
+                .enumerate()
+                .map(|(c, wc)| match self.walls[wc.wall as usize].convex_body {
+                    None => stiffness(wc),
+                    Some(body) => {
+                        let of_body = |o: &&WallContact| {
+                            self.walls[o.wall as usize].convex_body == Some(body)
+                        };
+                        let first = run.iter().position(|o| of_body(&o)) == Some(c);
+                        if first {
+                            run.iter()
+                                .filter(of_body)
+                                .map(stiffness)
+                                .fold(0.0, Real::max)
+                        } else {
+                            0.0
+                        }
+                    }
+                })
+                .sum();
         }
         let k_contact = self.law.kn.max(2.0 * self.law.ks);
         let mut best = Real::INFINITY;
@@ -764,8 +788,9 @@ impl Simulation {
                 wall_force[run[c].wall as usize] -= f;
                 add_energies(&mut sums, &o);
                 // Every face of a body holds the body's one shear force, so it carries on when
-                // another face becomes the closest. A face enters the candidates a skin before
-                // it can touch, so it has taken the shear by then.
+                // another face becomes the closest (through the edge between them, where the
+                // normal turns smoothly). The face that pushes, the closest, is a candidate
+                // whenever any face of the body is.
                 if let Some(body) = wall.convex_body {
                     let shear = run[c].shear_force;
                     for other in run.iter_mut() {
@@ -1048,6 +1073,10 @@ impl Simulation {
             && sim.wall_reference.len() == sim.walls.len();
         if !lengths_ok || !indices_ok {
             return Err(bad("inconsistent array lengths or indices"));
+        }
+        // The wall forces take each particle's contacts as one run.
+        if !sim.wall_contacts.is_sorted_by_key(|c| (c.particle, c.wall)) {
+            return Err(bad("wall contacts out of order"));
         }
         sim.rebuild_incidence();
         Ok(())

@@ -131,7 +131,7 @@ pub(crate) fn acts(run: &[WallContact], walls: &[Wall], overlap: &[Real], c: usi
         o == c
             || walls[other.wall as usize].convex_body != Some(body)
             || overlap[o] < overlap[c]
-            || (overlap[o] == overlap[c] && o > c)
+            || (overlap[o] == overlap[c] && other.wall > run[c].wall)
     })
 }
 

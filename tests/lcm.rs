@@ -93,7 +93,11 @@ fn a_cutter_with_rounded_edges_balances_energy_and_is_deterministic() {
         "{}",
         one.run.energy_balance_error
     );
-    assert_eq!(one, rounded(2), "1 and 2 threads must give identical results");
+    assert_eq!(
+        one,
+        rounded(2),
+        "1 and 2 threads must give identical results"
+    );
     let sharp = run(1);
     assert_ne!(one.passes[0].work_j_per_m, sharp.passes[0].work_j_per_m);
 }
@@ -324,8 +328,8 @@ fn bad_scene_values_are_rejected_before_running() {
         },
         "freeze_below_m",
     );
-    // The 8.4 mm tip at 20° takes edges of up to 6.0 mm.
-    for edge_radius_m in [-1e-4, 0.0061, f64::NAN] {
+    // The 8.4 mm tip at 20° takes edges of up to 5.998 mm.
+    for edge_radius_m in [-1e-4, 0.006, f64::NAN] {
         check(
             LcmParams {
                 edge_radius_m,
@@ -362,14 +366,17 @@ fn hinged_slabs_add_to_the_chips_without_counting_any_particle_twice() {
     // The cut's own result used the default limit.
     let default = rockcut::rig::debris_of(sim, anchored, None, &xs, 2);
     assert_eq!(result.chip_area_m2, default.chip_area_m2());
-    // A saved rig gives `rockcut chips` the same state and base; a bare simulation state (what
-    // earlier versions saved) gives the state and a base from the walls.
+    // A saved rig gives `rockcut chips` the same state and base.
     let (saved, base) = rockcut::rig::saved_cut_state(&rig.to_bytes()).unwrap();
     assert_eq!(base, anchored);
     let recount = rockcut::rig::debris_of(&saved, &base, None, &xs, 2);
     assert_eq!(recount.chip_area_m2(), result.chip_area_m2);
-    let (bare, walls_base) = rockcut::rig::saved_cut_state(&sim.to_bytes()).unwrap();
-    assert_eq!(bare.particles.pos, sim.particles.pos);
-    assert!(walls_base.iter().any(|&a| a));
     assert!(rockcut::rig::saved_cut_state(b"RCUTRIG\0 truncated").is_err());
+    // A saved state of another format version is refused, by its version.
+    let mut other = rig.to_bytes();
+    other[8] = other[8].wrapping_add(1);
+    match rockcut::rig::saved_cut_state(&other) {
+        Ok(_) => panic!("a state of another format version was read"),
+        Err(e) => assert!(e.to_string().contains("format version"), "{e}"),
+    }
 }

@@ -189,11 +189,25 @@ fn rock_top_under(x: f64, tip_width_m: f64) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Deepest overlap of any particle with the cutter (the last three walls); ≤ 0 is clear.
+/// The cutter's faces.
+fn cutter_walls(rig: &CuttingRig) -> Vec<&rockcut::wall::Wall> {
+    let walls = &rig.simulation().walls;
+    walls.iter().filter(|w| w.name == "cutter").collect()
+}
+
+/// Height of the cutter's lowest point.
+fn tip_y(rig: &CuttingRig) -> f64 {
+    cutter_walls(rig)
+        .iter()
+        .map(|w| w.a.y.min(w.b.y))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Deepest overlap of any particle with the cutter; ≤ 0 is clear.
 fn cutter_overlap(rig: &CuttingRig) -> f64 {
     let sim = rig.simulation();
     let p = &sim.particles;
-    let cutter = &sim.walls[sim.walls.len() - 3..];
+    let cutter = cutter_walls(rig);
     p.pos
         .iter()
         .zip(&p.radius)
@@ -215,10 +229,9 @@ fn debris_does_not_move_the_surface_unless_it_is_in_the_cutters_way() {
     let above = block_with_loose_disk(Vec2::new(x, top + 3e-3 + r), r);
     let mut rig = CuttingRig::new(&coarse_basalt(), &above, &p).unwrap();
     rig.set_lateral_position(x).unwrap();
-    let sim = rig.simulation();
-    let tip_y = sim.walls[sim.walls.len() - 2].a.y;
     assert_eq!(
-        tip_y, top,
+        tip_y(&rig),
+        top,
         "the tip starts on the rock, not on the fragment above it"
     );
     assert!(cutter_overlap(&rig) <= 0.0);
@@ -226,14 +239,51 @@ fn debris_does_not_move_the_surface_unless_it_is_in_the_cutters_way() {
     let lying = block_with_loose_disk(Vec2::new(x, top + 0.9 * r), r);
     let mut rig = CuttingRig::new(&coarse_basalt(), &lying, &p).unwrap();
     rig.set_lateral_position(x).unwrap();
-    let sim = rig.simulation();
-    let tip_y = sim.walls[sim.walls.len() - 2].a.y;
+    let tip = tip_y(&rig);
     assert!(
         cutter_overlap(&rig) <= 1e-12 * r,
         "the cutter overlaps a grain"
     );
     assert!(
-        tip_y >= top + 1.9 * r - 1e-9 && tip_y < top + 2.0 * r,
-        "tip {tip_y} m for a grain of radius {r} m lying on the rock top {top} m"
+        tip >= top + 1.9 * r - 1e-9 && tip < top + 2.0 * r,
+        "tip {tip} m for a grain of radius {r} m lying on the rock top {top} m"
+    );
+}
+
+/// A cutter with rounded edges is one convex body of a flat, two 8-facet arcs and two flanks.
+/// Placed, its flat sits on the rock top; driven, the flat goes the commanded depth below it.
+#[test]
+fn a_rounded_cutter_is_one_body_whose_flat_follows_the_commanded_depth() {
+    let p = LcmParams {
+        edge_radius_m: 0.002,
+        ..params(1)
+    };
+    let x = 0.04;
+    let top = rock_top_under(x, p.tip_width_m);
+    let mut rig = CuttingRig::new(&coarse_basalt(), coarse_block(), &p).unwrap();
+    rig.set_lateral_position(x).unwrap();
+    let faces = cutter_walls(&rig);
+    assert_eq!(faces.len(), 19);
+    let body = faces[0].convex_body;
+    assert!(body.is_some() && faces.iter().all(|w| w.convex_body == body));
+    // The flat: the one face lying at the lowest height, 8.4 − 2 · 2 tan 35° = 5.60 mm long.
+    let flat = faces[9];
+    assert_eq!((flat.a.y, flat.b.y), (tip_y(&rig), tip_y(&rig)));
+    let flat_length = 0.0084 - 4e-3 * 35f64.to_radians().tan();
+    assert!(((flat.b.x - flat.a.x) - flat_length).abs() < 1e-12);
+    assert!(tip_y(&rig) >= top && cutter_overlap(&rig) <= 1e-12 * p.tip_width_m);
+    let surface = tip_y(&rig);
+    // The clock lands within half a step of the end and the segment continues past it, so
+    // the depth is within a step's travel (1 µm at 10 m/s) of 1 mm; a facet point taken for
+    // the tip would be 0.1–1.2 mm off.
+    rig.advance(1e-4, 0.001).unwrap();
+    let depth = surface - tip_y(&rig);
+    assert!((depth - 0.001).abs() < 2e-6, "{depth}");
+    // The saved rig keeps the body.
+    let restored = CuttingRig::from_bytes(&rig.to_bytes(), 1).unwrap();
+    assert!(
+        cutter_walls(&restored)
+            .iter()
+            .all(|w| w.convex_body == body)
     );
 }

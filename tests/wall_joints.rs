@@ -129,3 +129,38 @@ fn sliding_across_a_joint_feels_an_unbroken_face_with_its_shear() {
     assert!(worst_split < 1e-9, "split face differs by {worst_split:e}");
     assert!(worst_apart > 0.5, "two walls on their own: {worst_apart:e}");
 }
+
+#[test]
+fn a_grain_that_leaves_a_body_comes_back_without_its_shear() {
+    // Dragged across the joint of a split floor (the shear builds up), lifted clear, moved over
+    // the other face and set down again without sliding: the floor must push it straight up, with no shear left over
+    // in either face.
+    let floor = vec![
+        face(Vec2::new(0.01, 0.0), Vec2::zeros(), 10.0, Some(0)),
+        face(Vec2::zeros(), Vec2::new(-0.01, 0.0), 10.0, Some(0)),
+    ];
+    let mut sim = grain(Vec2::new(-0.5 * R, 0.8 * R), Vec2::new(0.5, 0.0), floor);
+    for _ in 0..(R / (0.5 * DT)) as usize {
+        push(&mut sim);
+    }
+    let dragged = push(&mut sim);
+    assert!(dragged.x.abs() > 0.1 * dragged.y.abs(), "{dragged:?}");
+    // Moves the grain at `velocity` for `distance`; the force at the end.
+    let travel = |sim: &mut Simulation, velocity: Vec2, distance: f64| {
+        sim.particles.vel[0] = velocity;
+        let mut f = Vec2::zeros();
+        for _ in 0..(distance / (velocity.norm() * DT)) as usize {
+            f = push(sim);
+        }
+        f
+    };
+    assert_eq!(
+        travel(&mut sim, Vec2::new(0.0, 1.0), 0.3 * R),
+        Vec2::zeros()
+    );
+    // Over the other face (the one that did not push when the grain left), and down.
+    assert_eq!(travel(&mut sim, Vec2::new(-1.0, 0.0), R), Vec2::zeros());
+    assert!(sim.particles.pos[0].x < -0.4 * R);
+    let back = travel(&mut sim, Vec2::new(0.0, -1.0), 0.3 * R);
+    assert!(back.x.abs() < 1e-12 * back.y.abs(), "{back:?}");
+}

@@ -101,7 +101,7 @@ struct LcmArgs {
     #[arg(long, default_value_t = LcmParams::default().flank_angle_deg)]
     flank_angle_deg: f64,
     /// Radius of the edges where the tip meets the flanks (mm; 0: sharp, the paper's cutter;
-    /// at most 6.0 mm for the 8.4 mm tip at 20°).
+    /// at most 5.998 mm for the 8.4 mm tip at 20°).
     #[arg(long, default_value_t = LcmParams::default().edge_radius_m * 1e3)]
     edge_radius_mm: f64,
     /// Friction coefficient between the cutter and the rock (0 to 10).

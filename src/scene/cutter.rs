@@ -172,15 +172,22 @@ impl Section {
     }
 
     /// The outline as segments, left flank to right flank, tip centred at `x` and at height
-    /// `y_tip`; a segment of no length (the flat of a fully rounded tip) is left out.
+    /// `y_tip`; a fully rounded tip has no flat segment.
     pub fn outline(&self, x: Real, y_tip: Real) -> Vec<(Vec2, Vec2)> {
         let turn = self.edge_turn_rad();
         let along_flank = Vec2::new(self.flank_angle_rad.sin(), self.flank_angle_rad.cos());
         let corner = Vec2::new(x + 0.5 * self.tip_width_m, y_tip);
-        let tangent = self.edge_radius_m * (0.5 * turn).tan();
+        let half = 0.5 * self.tip_width_m;
+        let tangent = (self.edge_radius_m * (0.5 * turn).tan()).min(half);
         let centre = corner + Vec2::new(-tangent, self.edge_radius_m);
-        // The right half, from the middle of the tip up the right flank.
-        let mut right = vec![corner - Vec2::new(tangent, 0.0)];
+        // The right half, from the middle of the tip up the right flank. A flat of round-off
+        // length is none: the arcs then meet exactly at `x`, which mirrors onto itself.
+        let flat_end = if half - tangent > 1e-9 * half {
+            corner - Vec2::new(tangent, 0.0)
+        } else {
+            Vec2::new(x, y_tip)
+        };
+        let mut right = vec![flat_end];
         if self.edge_radius_m > 0.0 {
             right.extend((1..EDGE_FACETS).map(|k| {
                 let a = turn * k as Real / EDGE_FACETS as Real;
@@ -199,7 +206,7 @@ impl Section {
         points
             .windows(2)
             .map(|w| (w[0], w[1]))
-            .filter(|(a, b)| (a - b).norm() > 1e-9 * self.tip_width_m)
+            .filter(|(a, b)| a != b)
             .collect()
     }
 }

@@ -131,13 +131,14 @@ impl LcmParams {
             "0 to 80 degrees from the vertical",
         )?;
         let section = self.section();
-        let max_edge = section.max_edge_radius_m();
+        // Shown rounded down, so that the bound as printed is allowed.
+        let max_edge = (section.max_edge_radius_m() * 1e6).floor() * 1e-6;
         check_range(
             "edge_radius_m",
             self.edge_radius_m,
             0.0,
             max_edge,
-            &format!("0 to {max_edge:.5} m (the two roundings meet in the middle of the tip)"),
+            &format!("0 to {max_edge:.6} m (the two roundings meet in the middle of the tip)"),
         )?;
         if !(self.spacing_m.is_finite() && self.spacing_m >= self.tip_width_m) {
             return Err(Error::invalid(
