@@ -413,34 +413,30 @@ impl Simulation {
                 count[j] += 1;
             }
         }
-        // A convex body pushes with one face at a time: its stiffest face counts, once.
+        let stiffness = |wc: &WallContact| {
+            let w = &self.walls[wc.wall as usize];
+            w.kn.max(2.0 * w.ks)
+        };
+        let body_of = |wc: &WallContact| self.walls[wc.wall as usize].convex_body;
         let mut wall_k = vec![0.0; p.len()];
         for run in self.wall_contacts.chunk_by(|a, b| a.particle == b.particle) {
-            let stiffness = |wc: &WallContact| {
-                let w = &self.walls[wc.wall as usize];
-                w.kn.max(2.0 * w.ks)
-            };
-            wall_k[run[0].particle as usize] = run
-                .iter()
-                .enumerate()
-                .map(|(c, wc)| match self.walls[wc.wall as usize].convex_body {
-                    None => stiffness(wc),
-                    Some(body) => {
-                        let of_body = |o: &&WallContact| {
-                            self.walls[o.wall as usize].convex_body == Some(body)
-                        };
-                        let first = run.iter().position(|o| of_body(&o)) == Some(c);
-                        if first {
-                            run.iter()
-                                .filter(of_body)
-                                .map(stiffness)
-                                .fold(0.0, Real::max)
-                        } else {
-                            0.0
-                        }
+            let mut total = 0.0;
+            for (c, wc) in run.iter().enumerate() {
+                match body_of(wc) {
+                    None => total += stiffness(wc),
+                    // A convex body pushes with one face at a time: it counts once, at its
+                    // first face in the run, with its stiffest face.
+                    Some(body) if !run[..c].iter().any(|o| body_of(o) == Some(body)) => {
+                        total += run[c..]
+                            .iter()
+                            .filter(|o| body_of(o) == Some(body))
+                            .map(stiffness)
+                            .fold(0.0, Real::max);
                     }
-                })
-                .sum();
+                    Some(_) => {}
+                }
+            }
+            wall_k[run[0].particle as usize] = total;
         }
         let k_contact = self.law.kn.max(2.0 * self.law.ks);
         let mut best = Real::INFINITY;

@@ -164,3 +164,18 @@ fn a_grain_that_leaves_a_body_comes_back_without_its_shear() {
     let back = travel(&mut sim, Vec2::new(0.0, -1.0), 0.3 * R);
     assert!(back.x.abs() < 1e-12 * back.y.abs(), "{back:?}");
 }
+
+#[test]
+fn a_body_counts_once_in_the_stable_time_step() {
+    // Under the tip near the edge, both faces are candidates: the body is as stiff as the tip
+    // alone; two walls on their own both count.
+    let at = |walls| {
+        let mut sim = grain(Vec2::new(-0.3 * R, -0.9 * R), Vec2::zeros(), walls);
+        sim.refresh_contacts();
+        sim.critical_timestep()
+    };
+    let tip = vec![face(Vec2::new(-0.01, 0.0), Vec2::zeros(), 0.0, None)];
+    let (body, alone, apart) = (at(edge(Some(0))), at(tip), at(edge(None)));
+    assert_eq!(body, alone);
+    assert!(apart < 0.99 * body, "{apart} {body}");
+}
