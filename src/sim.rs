@@ -15,7 +15,8 @@
 
 use crate::blob;
 use crate::contact::{
-    BondBreak, BondState, Contact, ContactLaw, ContactOutcome, pair_kinematics, update_contact,
+    BondBreak, BondState, Contact, ContactLaw, ContactOutcome, PairKinematics, pair_kinematics,
+    update_contact,
 };
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_positive, check_range};
@@ -223,6 +224,8 @@ struct Derived {
     /// `pair_forces` and `pair_memos` hold the last step's values for the current contacts.
     pair_forces_fresh: bool,
     wall_forces: Vec<WallForce>,
+    /// One particle's wall-contact kinematics at a time, reused every step.
+    wall_kinematics: Vec<PairKinematics>,
     /// Total force on each wall, reused every step.
     wall_totals: Vec<Vec2>,
     /// Smallest radius, for the per-step divergence test.
@@ -617,12 +620,10 @@ impl Simulation {
         }
         for run in self.wall_contacts.chunk_by(|a, b| a.particle == b.particle) {
             let k = run[0].particle as usize;
-            let overlaps: Vec<Real> = run
-                .iter()
-                .map(|wc| p.radius[k] - self.walls[wc.wall as usize].distance(p.pos[k]))
-                .collect();
+            let overlap =
+                |c: usize| p.radius[k] - self.walls[run[c].wall as usize].distance(p.pos[k]);
             count[k] += (0..run.len())
-                .filter(|&c| overlaps[c] > 0.0 && acts(run, &self.walls, &overlaps, c))
+                .filter(|&c| overlap(c) > 0.0 && acts(run, &self.walls, overlap, c))
                 .count() as u32;
         }
         count
@@ -754,7 +755,7 @@ impl Simulation {
         let wall_force = &mut self.derived.wall_totals;
         wall_force.clear();
         wall_force.resize(walls.len(), Vec2::zeros());
-        let (mut kins, mut overlaps) = (Vec::new(), Vec::new());
+        let kins = &mut self.derived.wall_kinematics;
         let mut first = 0;
         for run in self
             .wall_contacts
@@ -767,10 +768,8 @@ impl Simulation {
                 run.iter()
                     .map(|wc| walls[wc.wall as usize].kinematics(p.pos[k], r, p.vel[k], p.spin[k])),
             );
-            overlaps.clear();
-            overlaps.extend(kins.iter().map(|kin| kin.overlap));
             for c in 0..run.len() {
-                if !acts(run, walls, &overlaps, c) {
+                if !acts(run, walls, |o| kins[o].overlap, c) {
                     continue;
                 }
                 let wall = &walls[run[c].wall as usize];

@@ -120,18 +120,23 @@ pub struct WallContact {
     pub shear_force: Real,
 }
 
-/// Whether contact `c` of one particle's wall contacts (`run`, with the `overlap` of each)
-/// pushes: always for a wall on its own; for a face of a convex body, only when no other face
-/// of that body overlaps the particle more (the lower wall index wins a tie).
-pub(crate) fn acts(run: &[WallContact], walls: &[Wall], overlap: &[Real], c: usize) -> bool {
+/// Whether contact `c` of one particle's wall contacts (`run`, with `overlap(o)` the overlap of
+/// contact `o`) pushes: always for a wall on its own; for a face of a convex body, only when no
+/// other face of that body overlaps the particle more (the lower wall index wins a tie).
+pub(crate) fn acts(
+    run: &[WallContact],
+    walls: &[Wall],
+    overlap: impl Fn(usize) -> Real,
+    c: usize,
+) -> bool {
     let Some(body) = walls[run[c].wall as usize].convex_body else {
         return true;
     };
     run.iter().enumerate().all(|(o, other)| {
         o == c
             || walls[other.wall as usize].convex_body != Some(body)
-            || overlap[o] < overlap[c]
-            || (overlap[o] == overlap[c] && other.wall > run[c].wall)
+            || overlap(o) < overlap(c)
+            || (overlap(o) == overlap(c) && other.wall > run[c].wall)
     })
 }
 

@@ -23,6 +23,26 @@ fn run(threads: usize) -> LcmResult {
     .0
 }
 
+/// Every pass does work, pushes, and goes to the 4 mm penetration (to 0.2 mm), and the energy
+/// balance closes within 1 %.
+fn assert_reaches_depth_and_balances(cut: &LcmResult) {
+    for pass in &cut.passes {
+        assert!(pass.work_j_per_m > 0.0);
+        assert!(pass.peak_normal_force_n_per_m > 0.0);
+        let deepest = pass
+            .curve
+            .iter()
+            .map(|q| q.penetration_m)
+            .fold(0.0, f64::max);
+        assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
+    }
+    assert!(
+        cut.run.energy_balance_error < 0.01,
+        "{}",
+        cut.run.energy_balance_error
+    );
+}
+
 #[test]
 fn small_cut_runs_balances_energy_and_is_deterministic() {
     let t = std::time::Instant::now();
@@ -42,21 +62,7 @@ fn small_cut_runs_balances_energy_and_is_deterministic() {
         one.run.energy_balance_error
     );
     assert_eq!(one.passes.len(), 2);
-    for pass in &one.passes {
-        assert!(pass.work_j_per_m > 0.0);
-        assert!(pass.peak_normal_force_n_per_m > 0.0);
-        let deepest = pass
-            .curve
-            .iter()
-            .map(|q| q.penetration_m)
-            .fold(0.0, f64::max);
-        assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
-    }
-    assert!(
-        one.run.energy_balance_error < 0.01,
-        "{}",
-        one.run.energy_balance_error
-    );
+    assert_reaches_depth_and_balances(&one);
     assert!(
         (one.total_work_j_per_m - one.run.energy.boundary_work).abs()
             < 1e-9 * one.total_work_j_per_m.abs().max(1.0)
@@ -80,19 +86,7 @@ fn a_cutter_with_rounded_edges_balances_energy_and_is_deterministic() {
             .0
     };
     let one = rounded(1);
-    for pass in &one.passes {
-        let deepest = pass
-            .curve
-            .iter()
-            .map(|q| q.penetration_m)
-            .fold(0.0, f64::max);
-        assert!((deepest - 0.004).abs() < 2e-4, "deepest {deepest}");
-    }
-    assert!(
-        one.run.energy_balance_error < 0.01,
-        "{}",
-        one.run.energy_balance_error
-    );
+    assert_reaches_depth_and_balances(&one);
     assert_eq!(
         one,
         rounded(2),

@@ -132,14 +132,18 @@ fn sliding_across_a_joint_feels_an_unbroken_face_with_its_shear() {
 
 #[test]
 fn a_grain_that_leaves_a_body_comes_back_without_its_shear() {
-    // Dragged across the joint of a split floor (the shear builds up), lifted clear, moved over
-    // the other face and set down again without sliding: the floor must push it straight up, with no shear left over
-    // in either face.
-    let floor = vec![
-        face(Vec2::new(0.01, 0.0), Vec2::zeros(), 10.0, Some(0)),
-        face(Vec2::zeros(), Vec2::new(-0.01, 0.0), 10.0, Some(0)),
-    ];
-    let mut sim = grain(Vec2::new(-0.5 * R, 0.8 * R), Vec2::new(0.5, 0.0), floor);
+    // Dragged across the joint of a split floor (the shear builds up in both faces), lifted
+    // clear, moved over the joint and set down without sliding (the first face pushes, by the
+    // tie rule, and builds no shear), then moved onto the second face and slid: that face must
+    // push as a fresh floor does, with no shear left from before the lift. Every move stays
+    // within the Verlet skin of both faces, so neither contact is dropped and made anew.
+    let floor = || {
+        vec![
+            face(Vec2::new(0.01, 0.0), Vec2::zeros(), 10.0, Some(0)),
+            face(Vec2::zeros(), Vec2::new(-0.01, 0.0), 10.0, Some(0)),
+        ]
+    };
+    let mut sim = grain(Vec2::new(-0.5 * R, 0.8 * R), Vec2::new(0.5, 0.0), floor());
     for _ in 0..(R / (0.5 * DT)) as usize {
         push(&mut sim);
     }
@@ -155,14 +159,23 @@ fn a_grain_that_leaves_a_body_comes_back_without_its_shear() {
         f
     };
     assert_eq!(
-        travel(&mut sim, Vec2::new(0.0, 1.0), 0.3 * R),
+        travel(&mut sim, Vec2::new(0.0, 1.0), 0.25 * R),
         Vec2::zeros()
     );
-    // Over the other face (the one that did not push when the grain left), and down.
-    assert_eq!(travel(&mut sim, Vec2::new(-1.0, 0.0), R), Vec2::zeros());
-    assert!(sim.particles.pos[0].x < -0.4 * R);
-    let back = travel(&mut sim, Vec2::new(0.0, -1.0), 0.3 * R);
-    assert!(back.x.abs() < 1e-12 * back.y.abs(), "{back:?}");
+    sim.particles.pos[0].x = 0.0;
+    let mut fresh = grain(sim.particles.pos[0], Vec2::zeros(), floor());
+    let [back, new] = [&mut sim, &mut fresh].map(|s| {
+        travel(s, Vec2::new(0.0, -1.0), 0.15 * R);
+        // A hair over the second face, with no step of sliding on the first one in between
+        // (that would give both faces a fresh shear and hide a stale one).
+        s.particles.pos[0].x = -0.01 * R;
+        travel(s, Vec2::new(-1.0, 0.0), 0.05 * R)
+    });
+    assert!(new.x != 0.0 && new.y < 0.0, "pressed and sheared: {new:?}");
+    assert!(
+        (back - new).norm() < 1e-12 * new.norm(),
+        "{back:?} against a fresh grain's {new:?}"
+    );
 }
 
 #[test]
