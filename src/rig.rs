@@ -502,6 +502,11 @@ impl CuttingRig {
         self.pass_profile.into()
     }
 
+    /// The cutter's cross-section.
+    pub fn section(&self) -> Section {
+        self.tool.section
+    }
+
     pub fn block_width_m(&self) -> Real {
         self.block_width_m
     }

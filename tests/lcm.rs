@@ -127,19 +127,25 @@ fn a_cut_resumed_from_a_checkpoint_is_the_cut_run_in_one_go() {
         let (resumed, _) = continue_lcm(rig, &params(2), pieces, &mut |_| {}).unwrap();
         assert_eq!(resumed, whole, "resumed in pass {}", k + 1);
     }
-    let other = LcmParams {
+    let other_spacing = LcmParams {
         spacing_m: 0.025,
         ..params(1)
     };
-    let rig = CuttingRig::new(&material, block, &params(1)).unwrap();
-    let Err(e) = continue_lcm(rig, &other, pieces, &mut |_| {}) else {
-        panic!("a rig resumed under another scene was accepted");
+    let other_edges = LcmParams {
+        edge_radius_m: 0.001,
+        ..params(1)
     };
-    assert!(
-        e.to_string()
-            .contains("the scene the cutting rig was built from"),
-        "{e}"
-    );
+    for other in [other_spacing, other_edges] {
+        let rig = CuttingRig::new(&material, block, &params(1)).unwrap();
+        let Err(e) = continue_lcm(rig, &other, pieces, &mut |_| {}) else {
+            panic!("a rig resumed under another scene was accepted");
+        };
+        assert!(
+            e.to_string()
+                .contains("the scene the cutting rig was built from"),
+            "{e}"
+        );
+    }
 }
 
 /// The frozen far field: its particles never move, the energy balance still closes, and

@@ -12,7 +12,7 @@ use rockcut::rig::CuttingRig;
 use rockcut::scene::cutter::Profile;
 use rockcut::scene::dcb::DcbParams;
 use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups};
-use rockcut::sim::Simulation;
+use rockcut::sim::{SimConfig, Simulation};
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
 use rockcut::sweep::{CaseObserver, run_sweep};
 use rockcut::{Error, Material};
@@ -281,7 +281,7 @@ struct TestArgs {
     #[arg(long, default_value_t = 0.05)]
     platen_speed_m_per_s: f64,
     /// Local damping coefficient α in [0, 1).
-    #[arg(long, default_value_t = 0.7)]
+    #[arg(long, default_value_t = SimConfig::default().damping)]
     damping: f64,
     /// Seeds to test, comma-separated (e.g. 1,2,3; at most 32): each seed's specimens are
     /// measured and the targets are judged on the mean, as one specimen's σc is good to only

@@ -336,11 +336,15 @@ pub fn continue_lcm(
         return Err(Error::invalid("checkpoint_every_steps", 0, "at least 1"));
     }
     let positions = params.pass_positions(rig.block_width_m());
-    if rig.planned_passes() != <[Real; 2]>::from(positions) || rig.pass_profile() != params.pass() {
+    if rig.planned_passes() != <[Real; 2]>::from(positions)
+        || rig.pass_profile() != params.pass()
+        || rig.section() != params.section()
+    {
         return Err(Error::invalid(
             "lcm",
             "another scene",
-            "the scene the cutting rig was built from (same spacing, penetration, profile)",
+            "the scene the cutting rig was built from (same spacing, penetration, profile, \
+             cutter section)",
         ));
     }
     let pass = params.pass();
