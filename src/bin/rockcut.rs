@@ -1045,15 +1045,39 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// A sweep's cases, every one checked before a block is built (which can take a while).
+struct SweepPlan {
+    /// The scene of the first spacing; each case differs from it only in the spacing.
+    base: LcmParams,
+    spacings: Vec<f64>,
+    cases: Vec<LcmParams>,
+    /// Each case's results folder, named by its spacing.
+    folders: Vec<String>,
+}
+
+impl SweepPlan {
+    fn new(args: &SweepArgs) -> Result<Self, Error> {
+        let folders = case_folders(&args.spacings_mm)?;
+        let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
+        let base = args.lcm.params(spacings.first().copied().unwrap_or(0.04));
+        base.sim.validate()?; // the worker count; sweep_cases checks each case's own
+        let cases = rockcut::sweep::sweep_cases(
+            &base,
+            &spacings,
+            args.lcm.block_width_mm * 1e-3,
+            args.lcm.block_height_mm * 1e-3,
+        )?;
+        Ok(SweepPlan {
+            base,
+            spacings,
+            cases,
+            folders,
+        })
+    }
+}
+
 /// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
-fn run_seeded_sweeps(
-    args: &SweepArgs,
-    seeds: &[u64],
-    base: &LcmParams,
-    spacings: &[f64],
-    cases: &[LcmParams],
-    folders: &[String],
-) -> Result<(), Error> {
+fn run_seeded_sweeps(args: &SweepArgs, seeds: &[u64], plan: &SweepPlan) -> Result<(), Error> {
     let material = args.lcm.material()?;
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
@@ -1063,16 +1087,16 @@ fn run_seeded_sweeps(
         let block = args.lcm.block_of_seed(&material, seed)?;
         let files = CaseFiles::new(
             &args.out.join(format!("seed-{seed}")),
-            folders.to_vec(),
-            case_scenes(&material, cases, seed, args.lcm.block_mm()),
+            plan.folders.clone(),
+            case_scenes(&material, &plan.cases, seed, args.lcm.block_mm()),
             None,
         )?;
         let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
             run_sweep(
                 &material,
                 &block,
-                base,
-                spacings,
+                &plan.base,
+                &plan.spacings,
                 args.lcm.threads(),
                 &files,
             )
@@ -1114,21 +1138,17 @@ fn run_seeded_sweeps(
 }
 
 fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
-    // Every case is checked before a block is built (which can take a while).
-    let folders = case_folders(&args.spacings_mm)?;
-    let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
-    let base = args.lcm.params(spacings.first().copied().unwrap_or(0.04));
-    base.sim.validate()?; // the worker count; sweep_cases checks each case's own
-    let cases = rockcut::sweep::sweep_cases(
-        &base,
-        &spacings,
-        args.lcm.block_width_mm * 1e-3,
-        args.lcm.block_height_mm * 1e-3,
-    )?;
+    let plan = SweepPlan::new(args)?;
     if !args.seeds.is_empty() {
         let seeds = checked_seeds(&args.seeds)?;
-        return run_seeded_sweeps(args, &seeds, &base, &spacings, &cases, &folders);
+        return run_seeded_sweeps(args, &seeds, &plan);
     }
+    let SweepPlan {
+        base,
+        spacings,
+        cases,
+        folders,
+    } = plan;
     let material = args.lcm.material()?;
     let block = args.lcm.block(&material)?;
     let started = Instant::now();
