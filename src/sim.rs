@@ -620,14 +620,10 @@ impl Simulation {
         }
         for run in self.wall_contacts.chunk_by(|a, b| a.particle == b.particle) {
             let k = run[0].particle as usize;
-            let wall = |c: usize| &self.walls[run[c].wall as usize];
-            let overlap = |c: usize| p.radius[k] - wall(c).distance(p.pos[k]);
-            // A centre inside a body touches it, however deep.
-            let inside = |c: usize| {
-                wall(c).convex_body.is_some() && wall(c).depth_behind(p.pos[k]).is_some()
-            };
+            let overlap =
+                |c: usize| p.radius[k] - self.walls[run[c].wall as usize].distance(p.pos[k]);
             count[k] += (0..run.len())
-                .filter(|&c| (overlap(c) > 0.0 || inside(c)) && acts(run, &self.walls, overlap, c))
+                .filter(|&c| overlap(c) > 0.0 && acts(run, &self.walls, overlap, c))
                 .count() as u32;
         }
         count
@@ -777,11 +773,7 @@ impl Simulation {
                     continue;
                 }
                 let wall = &walls[run[c].wall as usize];
-                // The closest face, by distance, is the way out for a centre inside the body.
-                let inside = wall
-                    .convex_body
-                    .and_then(|_| wall.inside_kinematics(p.pos[k], r, p.vel[k], p.spin[k]));
-                let kin = inside.as_ref().unwrap_or(&kins[c]);
+                let kin = &kins[c];
                 let o = update_wall_contact(wall, &mut run[c].shear_force, kin, dt);
                 let f = kin.normal * o.normal_force + perp(kin.normal) * o.shear_force;
                 out[first + c] = WallForce {

@@ -11,8 +11,7 @@ use serde::{Deserialize, Serialize};
 /// Segments that share a `convex_body` are the faces of one convex rigid outline (a cutter's
 /// flanks and tip): a particle touches such a body at one point, on its closest face. Without
 /// that, a grain at the joint of two faces would be pushed by both, twice the force of a grain
-/// on a face. A body's faces run counter-clockwise, the body on their left, so a grain whose
-/// centre has got inside is pushed back out, not further in.
+/// on a face.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     pub name: String,
@@ -87,40 +86,9 @@ impl Wall {
         let d = p - self.closest_point(p);
         let dist = d.norm();
         let normal = if dist > 0.0 { d / dist } else { Vec2::y() };
-        self.kinematics_along(normal, r - dist, r, v, w)
-    }
-
-    /// How far `p` lies behind this face, between its ends: inside the body, for a face of a
-    /// convex body (whose faces run counter-clockwise). `None` in front of it or past its ends.
-    pub fn depth_behind(&self, p: Vec2) -> Option<Real> {
-        let ab = self.b - self.a;
-        let len2 = ab.norm_squared();
-        let along = (p - self.a).dot(&ab);
-        let depth = ab.perp(&(p - self.a)) / len2.sqrt();
-        (len2 > 0.0 && depth > 0.0 && along > 0.0 && along < len2).then_some(depth)
-    }
-
-    /// The geometry of a disk whose centre is inside the body, behind this face (the closest):
-    /// pushed out along the face's outward normal, the overlap its radius plus the depth. It
-    /// equals `kinematics` as the centre crosses the face.
-    pub fn inside_kinematics(&self, p: Vec2, r: Real, v: Vec2, w: Real) -> Option<PairKinematics> {
-        let depth = self.depth_behind(p)?;
-        let ab = (self.b - self.a).normalize();
-        let outward = Vec2::new(ab.y, -ab.x);
-        Some(self.kinematics_along(outward, r + depth, r, v, w))
-    }
-
-    fn kinematics_along(
-        &self,
-        normal: Vec2,
-        overlap: Real,
-        r: Real,
-        v: Vec2,
-        w: Real,
-    ) -> PairKinematics {
         PairKinematics {
             normal,
-            overlap,
+            overlap: r - dist,
             tangential_velocity: (v - self.velocity).dot(&perp(normal)) - w * r,
             normal_velocity: (v - self.velocity).dot(&normal),
         }

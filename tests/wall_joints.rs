@@ -179,29 +179,6 @@ fn a_grain_that_leaves_a_body_comes_back_without_its_shear() {
 }
 
 #[test]
-fn a_grain_whose_centre_got_inside_a_body_is_pushed_back_out() {
-    // A centre 3 mm from the edge, on the far side of the tip: inside the body (above the tip)
-    // by `depth`, or still below it. The body pushes it down out of the tip, by its radius plus
-    // the depth, and the force is continuous as the centre crosses the face. Two walls on their
-    // own push a centre that has crossed further in, or not at all once it is past its radius.
-    for depth in [-1e-3 * R, 1e-3 * R, 0.1 * R, 1.1 * R] {
-        let pos = Vec2::new(-0.003, depth);
-        let mut sim = grain(pos, Vec2::zeros(), edge(Some(0)));
-        let on_walls = push(&mut sim);
-        let expected = KN * (R + depth);
-        assert!(
-            (on_walls - Vec2::new(0.0, expected)).norm() < 1e-9 * expected,
-            "depth {depth:e}: {on_walls:?}, expected {expected:e} upwards"
-        );
-        assert_eq!(sim.coordination(), [1], "depth {depth:e}");
-        let apart = push(&mut grain(pos, Vec2::zeros(), edge(None)));
-        if depth > 0.0 {
-            assert!(apart.y <= 0.0, "depth {depth:e}: {apart:?}");
-        }
-    }
-}
-
-#[test]
 fn a_body_counts_once_in_the_stable_time_step() {
     // Under the tip near the edge, both faces are candidates: the body is as stiff as the tip
     // alone; two walls on their own both count.
