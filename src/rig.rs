@@ -32,6 +32,15 @@ struct Tool {
     friction: Real,
 }
 
+impl Tool {
+    fn of(params: &LcmParams) -> Tool {
+        Tool {
+            section: params.section(),
+            friction: params.tool_friction,
+        }
+    }
+}
+
 /// The cutter in the rock: its walls and the surface it measures penetration from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct ActiveCutter {
@@ -207,10 +216,7 @@ impl CuttingRig {
         }
         let anchored = anchored_particles(&sim, material);
         let mut rig = CuttingRig {
-            tool: Tool {
-                section: params.section(),
-                friction: params.tool_friction,
-            },
+            tool: Tool::of(params),
             block_width_m: width_m,
             max_penetration_m: 2.0 * params.penetration_m,
             fixed_walls,
@@ -502,9 +508,9 @@ impl CuttingRig {
         self.pass_profile.into()
     }
 
-    /// The cutter's cross-section.
-    pub fn section(&self) -> Section {
-        self.tool.section
+    /// Whether the rig's cutter (section and friction) is the one `params` describe.
+    pub fn has_tool_of(&self, params: &LcmParams) -> bool {
+        self.tool == Tool::of(params)
     }
 
     pub fn block_width_m(&self) -> Real {

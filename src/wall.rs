@@ -6,7 +6,8 @@ use crate::math::{Real, Vec2, perp};
 use serde::{Deserialize, Serialize};
 
 /// A rigid segment from `a` to `b` (m) that moves with `velocity` (m/s), set by the scene
-/// between steps. Both sides and the rounded ends push particles away.
+/// between steps. Both sides and the rounded ends push particles away (a face of a convex body
+/// too: a centre that got inside it is pushed further in, `docs/lcm.md`).
 ///
 /// Segments that share a `convex_body` are the faces of one convex rigid outline (a cutter's
 /// flanks and tip): a particle touches such a body at one point, on its closest face. Without

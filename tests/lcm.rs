@@ -135,7 +135,11 @@ fn a_cut_resumed_from_a_checkpoint_is_the_cut_run_in_one_go() {
         edge_radius_m: 0.001,
         ..params(1)
     };
-    for other in [other_spacing, other_edges] {
+    let other_friction = LcmParams {
+        tool_friction: 0.3,
+        ..params(1)
+    };
+    for other in [other_spacing, other_edges, other_friction] {
         let rig = CuttingRig::new(&material, block, &params(1)).unwrap();
         let Err(e) = continue_lcm(rig, &other, pieces, &mut |_| {}) else {
             panic!("a rig resumed under another scene was accepted");

@@ -325,7 +325,7 @@ pub fn run_lcm(
 /// Runs or finishes the cut of `rig`, new or restored from a checkpoint, with a
 /// [`LcmEvent::Checkpoint`] every `checkpoint_every_steps` steps. A resumed cut gives the same
 /// numbers, to the bit, as one run in one go. `params` must be the scene the rig was built
-/// from (the pass positions and profile are checked against the rig's).
+/// from (the pass positions, profile and cutter are checked against the rig's).
 pub fn continue_lcm(
     mut rig: CuttingRig,
     params: &LcmParams,
@@ -338,13 +338,13 @@ pub fn continue_lcm(
     let positions = params.pass_positions(rig.block_width_m());
     if rig.planned_passes() != <[Real; 2]>::from(positions)
         || rig.pass_profile() != params.pass()
-        || rig.section() != params.section()
+        || !rig.has_tool_of(params)
     {
         return Err(Error::invalid(
             "lcm",
             "another scene",
             "the scene the cutting rig was built from (same spacing, penetration, profile, \
-             cutter section)",
+             cutter section and friction)",
         ));
     }
     let pass = params.pass();
