@@ -1047,7 +1047,8 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
 
 /// A sweep's cases, every one checked before a block is built (which can take a while).
 struct SweepPlan {
-    /// The scene of the first spacing; each case differs from it only in the spacing.
+    /// The scene of the first spacing; each case is it at its own spacing, on one thread
+    /// (`sweep_cases`).
     base: LcmParams,
     spacings: Vec<f64>,
     cases: Vec<LcmParams>,
