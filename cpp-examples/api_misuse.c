@@ -34,6 +34,19 @@ static void expect_mentions(const char *what, const char *word) {
 
 #define EXPECT(call, want) expect(#call, (call), (want))
 
+/* rockcut_scene as a host built against version 0.1 lays it out: it ends at specimen_cache,
+ * before edge_radius_m (added in 0.2). */
+typedef struct scene_v0_1 {
+  size_t struct_size;
+  const char *material;
+  double grain_scale, block_width_m, block_height_m;
+  uint64_t seed;
+  double penetration_m, spacing_m, tip_width_m, flank_angle_deg, cutter_radius_m,
+      translational_speed_m_per_s, rate_scale, damping, tool_friction;
+  uint32_t threads;
+  const char *specimen_file, *specimen_cache;
+} scene_v0_1;
+
 static char *read_text(const char *path) {
   FILE *f = fopen(path, "rb");
   char *text;
@@ -84,6 +97,26 @@ int main(int argc, char **argv) {
   bad.struct_size = 8;
   EXPECT(rockcut_sim_new(&bad, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
   expect_mentions("struct_size", "struct_size");
+  bad = scene;
+  bad.edge_radius_m = -0.001;
+  EXPECT(rockcut_sim_new(&bad, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
+  expect_mentions("negative edge radius", "edge_radius_m");
+  bad = scene;
+  bad.edge_radius_m = 0.006; /* the two roundings would overlap on the 8.4 mm tip */
+  EXPECT(rockcut_sim_new(&bad, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
+  expect_mentions("edge radius beyond the tip", "edge_radius_m");
+  {
+    /* A 0.1 host's struct, allocated at its own size (valgrind sees any read past it), is
+     * read as that layout: its bad penetration is what gets refused. */
+    scene_v0_1 *old = malloc(sizeof *old);
+    if (old == NULL) return 2;
+    memcpy(old, &scene, sizeof *old);
+    old->struct_size = sizeof *old;
+    old->penetration_m = -0.004;
+    EXPECT(rockcut_sim_new((const rockcut_scene *)old, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
+    expect_mentions("a 0.1 layout read as 0.1", "penetration_m");
+    free(old);
+  }
   bad = scene;
   bad.penetration_m = nan;
   EXPECT(rockcut_sim_new(&bad, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{40e03694-6856-e69e-493d-eeea184f83a9}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{fb5e207f-93ac-78cc-192f-a1e5f9b71b33}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -162,6 +162,10 @@
     <!-- index 35 -->
     <ScalarVariable name="pass_duration" valueReference="34" causality="output" variability="continuous" initial="exact" description="Master time one Eq. 5-6 pass of the disc takes at design_penetration (in to full depth and out)">
       <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="edge_radius" valueReference="35" causality="parameter" variability="fixed" initial="exact" description="Radius of the edges where the tip meets the flanks (0: sharp, the paper's cutter; at most what leaves no flat)">
+      <Real unit="m" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -13,7 +13,7 @@
 #define ROCKCUT_VERSION_MAJOR 0
 
 // Minor version: additions only.
-#define ROCKCUT_VERSION_MINOR 1
+#define ROCKCUT_VERSION_MINOR 2
 
 #define ROCKCUT_VERSION_PATCH 0
 
@@ -84,6 +84,9 @@ typedef struct rockcut_scene {
   const char *specimen_file;
   // A folder where generated blocks are kept and reused; NULL: no cache.
   const char *specimen_cache;
+  // Radius of the edges where the tip meets the flanks (m; 0: sharp, the paper's cutter).
+  // Added in 0.2: a host built against 0.1 (whose struct ends before it) gets 0.
+  double edge_radius_m;
 } rockcut_scene;
 
 // The scene's plan for an LCM run: where its two passes go and how long one pass lasts.

@@ -15,6 +15,19 @@ pub(crate) fn read<'a, T>(ptr: *const T) -> Option<&'a T> {
     usable(ptr).then(|| unsafe { &*ptr })
 }
 
+/// A copy of a struct whose caller may know only its first `len` bytes (an older layout that
+/// later fields were appended to): those bytes over `base`, the rest of `base` kept.
+pub(crate) fn read_prefix<T: Copy>(ptr: *const T, len: usize, base: T) -> Option<T> {
+    if !usable(ptr) || len > std::mem::size_of::<T>() {
+        return None;
+    }
+    let mut value = base;
+    // SAFETY: non-NULL and aligned; the caller promises `len` initialised bytes at `ptr`, and
+    // `len` fits in a T; `T: Copy`, so overwriting the bytes of `value` drops nothing.
+    unsafe { std::ptr::copy_nonoverlapping(ptr.cast::<u8>(), (&raw mut value).cast::<u8>(), len) };
+    Some(value)
+}
+
 /// The `&mut T` behind a pointer to a live object this library made (a handle).
 pub(crate) fn read_mut<'a, T>(ptr: *mut T) -> Option<&'a mut T> {
     // SAFETY: non-NULL and aligned; the caller promises an object this library made and still

@@ -120,11 +120,8 @@ fn two_simulations_in_two_threads_match_the_same_two_run_one_after_the_other() {
     assert_eq!(a, b, "1 and 2 worker threads give the same numbers");
 }
 
-#[test]
-fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
-    use rockcut::scene::description::Scene;
-    use rockcut::scene::lcm::run_lcm;
-    let _alone = SERIAL.lock().unwrap();
+/// The tiny scene as the C struct.
+fn tiny_c_scene() -> rockcut_scene {
     let mut c = rockcut_scene::default();
     ok(rockcut_scene_default(&mut c));
     c.grain_scale = 5.0;
@@ -134,6 +131,15 @@ fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
     c.penetration_m = 0.002;
     c.spacing_m = 0.012;
     c.rate_scale = 100.0;
+    c
+}
+
+#[test]
+fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
+    use rockcut::scene::description::Scene;
+    use rockcut::scene::lcm::run_lcm;
+    let _alone = SERIAL.lock().unwrap();
+    let c = tiny_c_scene();
     let rust = Scene::from_text(
         "grain_scale = 5.0\nblock_width_m = 0.04\nblock_height_m = 0.02\nseed = 5\n[lcm]\n\
          penetration_m = 0.002\nspacing_m = 0.012\nrate_scale = 100.0\n",
@@ -163,4 +169,81 @@ fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
     ));
     assert_eq!(results[0], result, "the sweep's first case is the same cut");
     assert_eq!(results[1].spacing_m, 0.016);
+}
+
+/// `rockcut_scene` as a host built against version 0.1 lays it out: it ends at
+/// `specimen_cache`, before `edge_radius_m`.
+#[repr(C)]
+struct SceneV0_1 {
+    struct_size: usize,
+    material: *const std::ffi::c_char,
+    grain_scale: f64,
+    block_width_m: f64,
+    block_height_m: f64,
+    seed: u64,
+    penetration_m: f64,
+    spacing_m: f64,
+    tip_width_m: f64,
+    flank_angle_deg: f64,
+    cutter_radius_m: f64,
+    translational_speed_m_per_s: f64,
+    rate_scale: f64,
+    damping: f64,
+    tool_friction: f64,
+    threads: u32,
+    specimen_file: *const std::ffi::c_char,
+    specimen_cache: *const std::ffi::c_char,
+}
+
+#[test]
+fn a_host_built_against_0_1_gets_the_sharp_cutter_and_the_edge_radius_reaches_the_cut() {
+    let _alone = SERIAL.lock().unwrap();
+    let mut c = tiny_c_scene();
+    let cut = |scene: *const rockcut_scene| {
+        let mut result = rockcut_cut_result::default();
+        ok(rockcut_cut_run(scene, &mut result));
+        result
+    };
+    let sharp = cut(&c);
+    c.edge_radius_m = 0.001;
+    let rounded = cut(&c);
+    assert_ne!(
+        rounded.total_work_j, sharp.total_work_j,
+        "the edge radius changes the cut"
+    );
+
+    let old = SceneV0_1 {
+        struct_size: std::mem::size_of::<SceneV0_1>(),
+        material: c.material,
+        grain_scale: c.grain_scale,
+        block_width_m: c.block_width_m,
+        block_height_m: c.block_height_m,
+        seed: c.seed,
+        penetration_m: c.penetration_m,
+        spacing_m: c.spacing_m,
+        tip_width_m: c.tip_width_m,
+        flank_angle_deg: c.flank_angle_deg,
+        cutter_radius_m: c.cutter_radius_m,
+        translational_speed_m_per_s: c.translational_speed_m_per_s,
+        rate_scale: c.rate_scale,
+        damping: c.damping,
+        tool_friction: c.tool_friction,
+        threads: c.threads,
+        specimen_file: c.specimen_file,
+        specimen_cache: c.specimen_cache,
+    };
+    assert_eq!(
+        std::mem::size_of::<SceneV0_1>() + std::mem::size_of::<f64>(),
+        std::mem::size_of::<rockcut_scene>()
+    );
+    let from_old = cut((&raw const old).cast::<rockcut_scene>());
+    assert_eq!(from_old, sharp, "0.1's layout reads as a sharp cutter");
+
+    let mut wrong = old;
+    wrong.struct_size += 4;
+    let mut result = rockcut_cut_result::default();
+    assert_eq!(
+        rockcut_cut_run((&raw const wrong).cast::<rockcut_scene>(), &mut result),
+        rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT
+    );
 }

@@ -135,15 +135,14 @@ fn fmpy_finds_no_problem_in_the_fmu() {
 #[test]
 fn the_lcm_rig_through_fmpy_gives_the_rust_api_s_numbers_to_the_last_bit() {
     let rate = 50.0;
-    let scene = coarse_scene(rate);
-    for spacing in [0.02, 0.03] {
+    // The second case rounds the cutter's edges: the parameter reaches the cut.
+    for (spacing, edge_radius) in [(0.02, 0.0), (0.03, 0.001)] {
+        let mut scene = coarse_scene(rate);
+        scene.lcm.edge_radius_m = edge_radius;
+        let mut parameters = coarse_parameters(rate);
+        parameters["edge_radius"] = json!(edge_radius);
         let (h, steps) = two_pass_inputs(&scene, 0.025, spacing, 40);
-        let spec = write_spec(
-            &format!("bitwise-{spacing}"),
-            coarse_parameters(rate),
-            h,
-            &steps,
-        );
+        let spec = write_spec(&format!("bitwise-{spacing}"), parameters, h, &steps);
         let answer = fmu_rig(&["rig", fmu().to_str().unwrap(), spec.to_str().unwrap()]);
         let trace = answer["traces"][0].as_array().unwrap();
 

@@ -27,7 +27,7 @@ pub use sweep::*;
 /// Major version of the library and of this header (the C ABI changes only with it).
 pub const ROCKCUT_VERSION_MAJOR: u32 = 0;
 /// Minor version: additions only.
-pub const ROCKCUT_VERSION_MINOR: u32 = 1;
+pub const ROCKCUT_VERSION_MINOR: u32 = 2;
 pub const ROCKCUT_VERSION_PATCH: u32 = 0;
 
 /// What a call did. The values are part of the ABI and are never renumbered.

@@ -157,7 +157,7 @@ pub extern "C" fn rockcut_sim_new(
 ) -> rockcut_status {
     call("rockcut_sim_new", || {
         check_out(out, "out")?;
-        let scene = scene_from_c(in_ref(scene, "scene")?)?;
+        let scene = scene_from_c(scene)?;
         hand_out(rig_of_scene(&scene)?, out)
     })
 }

@@ -1,7 +1,8 @@
 //! The scene as a C struct: the twin of `scene::description::Scene` with the settings a C
 //! host sets, and the disc-cutter depth profile a host drives a rig along.
 
-use super::{Failure, call, in_str, rockcut_status, write_out};
+use super::{Failure, call, in_ref, in_str, rockcut_status, write_out};
+use crate::ffi_ptr;
 use crate::scene::cutter::Profile;
 use crate::scene::description::{MaterialChoice, Scene};
 use crate::scene::lcm::LcmParams;
@@ -49,7 +50,13 @@ pub struct rockcut_scene {
     pub specimen_file: *const c_char,
     /// A folder where generated blocks are kept and reused; NULL: no cache.
     pub specimen_cache: *const c_char,
+    /// Radius of the edges where the tip meets the flanks (m; 0: sharp, the paper's cutter).
+    /// Added in 0.2: a host built against 0.1 (whose struct ends before it) gets 0.
+    pub edge_radius_m: f64,
 }
+
+/// `sizeof(rockcut_scene)` in 0.1, the layout that ended at `specimen_cache`.
+const SCENE_SIZE_V0_1: usize = std::mem::offset_of!(rockcut_scene, edge_radius_m);
 
 /// Fills `scene` with the defaults: idaho-basalt at grain scale 2 in the paper's 20 × 7 cm
 /// block, p = 4 mm, s = 40 mm, 8.4 mm tip, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread.
@@ -95,28 +102,39 @@ fn to_c(s: &Scene) -> rockcut_scene {
         threads: s.lcm.sim.threads as u32,
         specimen_file: std::ptr::null(),
         specimen_cache: std::ptr::null(),
+        edge_radius_m: s.lcm.edge_radius_m,
     }
 }
 
-/// The scene a C struct describes, validated.
-pub(crate) fn scene_from_c(c: &rockcut_scene) -> Result<Scene, Failure> {
-    let expected = std::mem::size_of::<rockcut_scene>();
-    if c.struct_size != expected {
+/// The scene behind a host's struct pointer, validated. A host built against an older header
+/// passes that layout's `struct_size`; the fields it does not know keep their defaults.
+pub(crate) fn scene_from_c(scene: *const rockcut_scene) -> Result<Scene, Failure> {
+    let size = *in_ref(scene.cast::<usize>(), "scene")?;
+    let current = std::mem::size_of::<rockcut_scene>();
+    if size != current && size != SCENE_SIZE_V0_1 {
         return Err(Failure::new(
             rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT,
             format!(
-                "invalid value for `scene.struct_size`: {} (allowed: {expected}, this library's \
-                 sizeof(rockcut_scene); fill the struct with rockcut_scene_default)",
-                c.struct_size
+                "invalid value for `scene.struct_size`: {size} (allowed: {current}, this library's \
+                 sizeof(rockcut_scene), or {SCENE_SIZE_V0_1}, version 0.1's; fill the struct with \
+                 rockcut_scene_default)"
             ),
         ));
     }
+    let c = ffi_ptr::read_prefix(scene, size, rockcut_scene::default())
+        .ok_or_else(|| Failure::null("scene"))?;
+    scene_from_fields(&c)
+}
+
+/// The scene a C struct's fields describe, validated.
+fn scene_from_fields(c: &rockcut_scene) -> Result<Scene, Failure> {
     let defaults = Scene::default();
     let mut lcm = LcmParams {
         penetration_m: c.penetration_m,
         spacing_m: c.spacing_m,
         tip_width_m: c.tip_width_m,
         flank_angle_deg: c.flank_angle_deg,
+        edge_radius_m: c.edge_radius_m,
         profile: Profile::Disc {
             cutter_radius_m: c.cutter_radius_m,
             translational_speed_m_per_s: c.translational_speed_m_per_s,

@@ -2,7 +2,7 @@
 //! (`rockcut_sweep_run`), as the `rockcut cut` and `rockcut sweep` commands run them.
 
 use super::scene::{rockcut_scene, scene_from_c};
-use super::{Failure, call, check_out, in_ref, in_slice, rockcut_status, write_out, write_slice};
+use super::{Failure, call, check_out, in_slice, rockcut_status, write_out, write_slice};
 use crate::scene::lcm::{Chipping, LcmResult, run_lcm};
 use crate::sweep::run_sweep;
 
@@ -81,7 +81,7 @@ pub extern "C" fn rockcut_cut_run(
 ) -> rockcut_status {
     call("rockcut_cut_run", || {
         check_out(result, "result")?;
-        let scene = scene_from_c(in_ref(scene, "scene")?)?;
+        let scene = scene_from_c(scene)?;
         let material = scene.material()?;
         let block = scene.block(&material)?;
         let (r, _) = run_lcm(&material, &block, &scene.lcm, &mut |_| {})?;
@@ -102,7 +102,7 @@ pub extern "C" fn rockcut_sweep_run(
     optimum: *mut rockcut_optimum,
 ) -> rockcut_status {
     call("rockcut_sweep_run", || {
-        let scene = scene_from_c(in_ref(scene, "scene")?)?;
+        let scene = scene_from_c(scene)?;
         let spacings = in_slice(spacings_m, count, "spacings_m")?.to_vec();
         check_out(results, "results")?;
         check_out(optimum, "optimum")?;

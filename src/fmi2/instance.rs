@@ -287,6 +287,7 @@ impl Instance {
         scene.lcm.penetration_m = self.real(vr::DESIGN_PENETRATION);
         scene.lcm.tip_width_m = self.real(vr::TIP_WIDTH);
         scene.lcm.flank_angle_deg = self.real(vr::FLANK_ANGLE);
+        scene.lcm.edge_radius_m = self.real(vr::EDGE_RADIUS);
         scene.lcm.rate_scale = self.real(vr::RATE_SCALE);
         scene.lcm.sim.damping = self.real(vr::DAMPING);
         scene.lcm.tool_friction = self.real(vr::TOOL_FRICTION);
@@ -561,6 +562,18 @@ mod tests {
             "the rest stays"
         );
         assert!(instance.set(vr::FRICTION, Value::Real(-1.0)).is_err());
+    }
+
+    #[test]
+    fn the_edge_radius_parameter_rounds_the_cutter_s_edges() {
+        let mut instance = Instance::new("t".into(), None);
+        assert_eq!(instance.scene().lcm.edge_radius_m, 0.0, "sharp by default");
+        instance.set(vr::EDGE_RADIUS, Value::Real(0.001)).unwrap();
+        assert_eq!(instance.scene().lcm.edge_radius_m, 0.001);
+        assert!(instance.set(vr::EDGE_RADIUS, Value::Real(-0.001)).is_err());
+        instance.set(vr::EDGE_RADIUS, Value::Real(0.5)).unwrap();
+        let refused = instance.scene().validate().unwrap_err().to_string();
+        assert!(refused.contains("edge_radius_m"), "{refused}");
     }
 
     #[test]

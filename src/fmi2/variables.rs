@@ -106,6 +106,7 @@ pub mod vr {
     pub const CUTTER_RADIUS: u32 = 32;
     pub const TRANSLATIONAL_SPEED: u32 = 33;
     pub const PASS_DURATION: u32 = 34;
+    pub const EDGE_RADIUS: u32 = 35;
 }
 
 /// The micro-property parameters: (value reference, name in `Material`). 0 keeps the named
@@ -410,6 +411,14 @@ pub const VARIABLES: &[Variable] = &[
         NONE,
         "Master time one Eq. 5-6 pass of the disc takes at design_penetration (in to full depth and out)",
     ),
+    real(
+        "edge_radius",
+        Parameter,
+        0.0,
+        "m",
+        (Some(0.0), Some(1.0)),
+        "Radius of the edges where the tip meets the flanks (0: sharp, the paper's cutter; at most what leaves no flat)",
+    ),
 ];
 
 /// The log categories the FMU declares and uses.
@@ -618,7 +627,8 @@ mod tests {
             assert!(field.starts_with(variable(vr).unwrap().name), "{field}");
         }
         assert_eq!(variable(vr::PASS_DURATION).unwrap().name, "pass_duration");
-        assert_eq!(VARIABLES.len(), vr::PASS_DURATION as usize + 1);
+        assert_eq!(variable(vr::EDGE_RADIUS).unwrap().name, "edge_radius");
+        assert_eq!(VARIABLES.len(), vr::EDGE_RADIUS as usize + 1);
     }
 
     #[test]
@@ -633,6 +643,7 @@ mod tests {
         assert_eq!(start_real(vr::RATE_SCALE), s.lcm.rate_scale);
         assert_eq!(start_real(vr::DAMPING), s.lcm.sim.damping);
         assert_eq!(start_real(vr::TOOL_FRICTION), s.lcm.tool_friction);
+        assert_eq!(start_real(vr::EDGE_RADIUS), s.lcm.edge_radius_m);
         let crate::scene::cutter::Profile::Disc {
             cutter_radius_m,
             translational_speed_m_per_s,
