@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(rockcut_examples LANGUAGES C CXX)
 
-find_package(rockcut 0.1 CONFIG REQUIRED)
+find_package(rockcut 0.2 CONFIG REQUIRED)
 
 set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
