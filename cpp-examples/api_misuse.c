@@ -105,13 +105,20 @@ int main(int argc, char **argv) {
   bad.edge_radius_m = 0.006; /* the two roundings would overlap on the 8.4 mm tip */
   EXPECT(rockcut_sim_new(&bad, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
   expect_mentions("edge radius beyond the tip", "edge_radius_m");
+  EXPECT(rockcut_scene_init(NULL, sizeof(rockcut_scene)), ROCKCUT_ERR_NULL_POINTER);
+  EXPECT(rockcut_scene_init(&bad, sizeof(rockcut_scene) + 8), ROCKCUT_ERR_INVALID_ARGUMENT);
+  expect_mentions("unknown struct size", "struct_size");
   {
-    /* A 0.1 host's struct, allocated at its own size (valgrind sees any read past it), is
-     * read as that layout: its bad penetration is what gets refused. */
+    /* A 0.1 host: its struct, allocated at its own size (valgrind sees any access past it),
+     * filled by the exported function (the parentheses bypass this header's macro), then read
+     * as that layout: its bad penetration is what gets refused. */
     scene_v0_1 *old = malloc(sizeof *old);
     if (old == NULL) return 2;
-    memcpy(old, &scene, sizeof *old);
-    old->struct_size = sizeof *old;
+    EXPECT((rockcut_scene_default)((rockcut_scene *)old), ROCKCUT_OK);
+    if (old->struct_size != sizeof *old || old->tip_width_m != scene.tip_width_m) {
+      fprintf(stderr, "FAIL 0.1 defaults: struct_size %zu\n", old->struct_size);
+      ++failures;
+    }
     old->penetration_m = -0.004;
     EXPECT(rockcut_sim_new((const rockcut_scene *)old, &sim), ROCKCUT_ERR_INVALID_ARGUMENT);
     expect_mentions("a 0.1 layout read as 0.1", "penetration_m");

@@ -46,10 +46,12 @@ typedef enum rockcut_status {
 typedef struct rockcut_sim rockcut_sim;
 
 // The settings of a cutting scene (SI units). Fill it with `rockcut_scene_default`, change
-// what you need, and pass it by pointer; the library copies what it uses.
+// what you need, and pass it by pointer; the library copies what it uses. The struct grows
+// only at its end, and the library reads and writes only the `struct_size` bytes a host
+// knows, so a host built against an older header goes on working.
 typedef struct rockcut_scene {
-  // `sizeof(rockcut_scene)`, set by `rockcut_scene_default`: a host built against another
-  // layout of this struct is told so instead of being misread.
+  // `sizeof(rockcut_scene)` as the host was compiled, set by `rockcut_scene_default`: the
+  // layouts of this and earlier versions are read as such; any other size is refused.
   size_t struct_size;
   // A built-in material name ("idaho-basalt") or a material file (.toml/.json); NULL: the
   // default. Copied during the call.
@@ -259,8 +261,16 @@ enum rockcut_status rockcut_sim_restore(const uint8_t *bytes,
                                         uint32_t threads,
                                         struct rockcut_sim **out);
 
-// Fills `scene` with the defaults: idaho-basalt at grain scale 2 in the paper's 20 × 7 cm
-// block, p = 4 mm, s = 40 mm, 8.4 mm tip, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread.
+// Fills the first `struct_size` bytes of `scene` with the defaults, `struct_size` included:
+// idaho-basalt at grain scale 2 in the paper's 20 × 7 cm block, p = 4 mm, s = 40 mm, 8.4 mm
+// tip with sharp edges, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread. `struct_size` is
+// the `sizeof(rockcut_scene)` the host was compiled with, which the header's
+// `rockcut_scene_default(scene)` macro passes.
+enum rockcut_status rockcut_scene_init(struct rockcut_scene *scene, size_t struct_size);
+
+// Version 0.1's entry point, kept for programs built against 0.1: it fills 0.1's layout
+// (without `edge_radius_m`). Code compiled against this header calls `rockcut_scene_init`
+// instead, through the macro of the same name below.
 enum rockcut_status rockcut_scene_default(struct rockcut_scene *scene);
 
 // Runs `scene`'s two-pass cut (pass 1 and pass 2 at `spacing_m`, centred on the block, each
@@ -283,3 +293,10 @@ enum rockcut_status rockcut_sweep_run(const struct rockcut_scene *scene,
 #endif  // __cplusplus
 
 #endif  /* ROCKCUT_H */
+
+/* rockcut_scene_default(scene) fills the caller's rockcut_scene as this header lays it out:
+ * it passes sizeof(rockcut_scene) to rockcut_scene_init. (The function of that name, which
+ * fills 0.1's layout, stays for programs built against 0.1.) */
+#ifndef rockcut_scene_default
+#define rockcut_scene_default(scene) rockcut_scene_init((scene), sizeof(rockcut_scene))
+#endif

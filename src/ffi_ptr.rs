@@ -15,17 +15,35 @@ pub(crate) fn read<'a, T>(ptr: *const T) -> Option<&'a T> {
     usable(ptr).then(|| unsafe { &*ptr })
 }
 
-/// A copy of a struct whose caller may know only its first `len` bytes (an older layout that
-/// later fields were appended to): those bytes over `base`, the rest of `base` kept.
+/// A copy of a struct of which the caller may know only the first `len` bytes (an older
+/// layout that later fields were appended to): those bytes over `base`, the rest of `base`
+/// kept. For plain-data structs only (integers, floats, raw pointers: any bytes are a value),
+/// with `len` the size of one of the struct's earlier layouts.
 pub(crate) fn read_prefix<T: Copy>(ptr: *const T, len: usize, base: T) -> Option<T> {
     if !usable(ptr) || len > std::mem::size_of::<T>() {
         return None;
     }
     let mut value = base;
-    // SAFETY: non-NULL and aligned; the caller promises `len` initialised bytes at `ptr`, and
-    // `len` fits in a T; `T: Copy`, so overwriting the bytes of `value` drops nothing.
+    // SAFETY: non-NULL and aligned; the caller promises a struct of `len` bytes at `ptr` (its
+    // padding may be uninitialised, which plain data tolerates); `len` fits in a T, and
+    // `T: Copy`, so overwriting the bytes of `value` drops nothing.
     unsafe { std::ptr::copy_nonoverlapping(ptr.cast::<u8>(), (&raw mut value).cast::<u8>(), len) };
     Some(value)
+}
+
+/// Writes the first `len` bytes of `value` to a caller's struct that may be an older, shorter
+/// layout of `T` (plain data, as for `read_prefix`); the caller's bytes past `len` are not
+/// touched.
+pub(crate) fn write_prefix<T: Copy>(ptr: *mut T, value: &T, len: usize) -> Option<()> {
+    if !usable(ptr) || len > std::mem::size_of::<T>() {
+        return None;
+    }
+    // SAFETY: non-NULL and aligned; the caller promises room for `len` bytes at `ptr`, which
+    // nothing else accesses during the call; `len` fits in a T, so the source is in bounds.
+    unsafe {
+        std::ptr::copy_nonoverlapping((&raw const *value).cast::<u8>(), ptr.cast::<u8>(), len)
+    };
+    Some(())
 }
 
 /// The `&mut T` behind a pointer to a live object this library made (a handle).

@@ -120,10 +120,13 @@ fn two_simulations_in_two_threads_match_the_same_two_run_one_after_the_other() {
     assert_eq!(a, b, "1 and 2 worker threads give the same numbers");
 }
 
-/// The tiny scene as the C struct.
+/// The tiny scene as the C struct, filled as C code built now fills it.
 fn tiny_c_scene() -> rockcut_scene {
     let mut c = rockcut_scene::default();
-    ok(rockcut_scene_default(&mut c));
+    ok(rockcut_scene_init(
+        &mut c,
+        std::mem::size_of::<rockcut_scene>(),
+    ));
     c.grain_scale = 5.0;
     c.block_width_m = 0.04;
     c.block_height_m = 0.02;
@@ -174,6 +177,7 @@ fn whole_runs_through_the_c_api_give_the_rust_api_s_results() {
 /// `rockcut_scene` as a host built against version 0.1 lays it out: it ends at
 /// `specimen_cache`, before `edge_radius_m`.
 #[repr(C)]
+#[derive(Clone, Copy)]
 struct SceneV0_1 {
     struct_size: usize,
     material: *const std::ffi::c_char,
@@ -195,15 +199,23 @@ struct SceneV0_1 {
     specimen_cache: *const std::ffi::c_char,
 }
 
+/// A 0.1 host's struct with what lies after it in memory: an edge radius that a read past the
+/// struct would take for the host's.
+#[repr(C)]
+struct FollowedByAnEdgeRadius {
+    scene: SceneV0_1,
+    after: f64,
+}
+
 #[test]
 fn a_host_built_against_0_1_gets_the_sharp_cutter_and_the_edge_radius_reaches_the_cut() {
     let _alone = SERIAL.lock().unwrap();
-    let mut c = tiny_c_scene();
     let cut = |scene: *const rockcut_scene| {
         let mut result = rockcut_cut_result::default();
         ok(rockcut_cut_run(scene, &mut result));
         result
     };
+    let mut c = tiny_c_scene();
     let sharp = cut(&c);
     c.edge_radius_m = 0.001;
     let rounded = cut(&c);
@@ -212,38 +224,55 @@ fn a_host_built_against_0_1_gets_the_sharp_cutter_and_the_edge_radius_reaches_th
         "the edge radius changes the cut"
     );
 
-    let old = SceneV0_1 {
-        struct_size: std::mem::size_of::<SceneV0_1>(),
-        material: c.material,
-        grain_scale: c.grain_scale,
-        block_width_m: c.block_width_m,
-        block_height_m: c.block_height_m,
-        seed: c.seed,
-        penetration_m: c.penetration_m,
-        spacing_m: c.spacing_m,
-        tip_width_m: c.tip_width_m,
-        flank_angle_deg: c.flank_angle_deg,
-        cutter_radius_m: c.cutter_radius_m,
-        translational_speed_m_per_s: c.translational_speed_m_per_s,
-        rate_scale: c.rate_scale,
-        damping: c.damping,
-        tool_friction: c.tool_friction,
-        threads: c.threads,
-        specimen_file: c.specimen_file,
-        specimen_cache: c.specimen_cache,
+    // The 0.1 host's calls: its `rockcut_scene_default` is the exported function.
+    let mut old = FollowedByAnEdgeRadius {
+        scene: SceneV0_1 {
+            struct_size: 0,
+            material: std::ptr::null(),
+            grain_scale: 0.0,
+            block_width_m: 0.0,
+            block_height_m: 0.0,
+            seed: 0,
+            penetration_m: 0.0,
+            spacing_m: 0.0,
+            tip_width_m: 0.0,
+            flank_angle_deg: 0.0,
+            cutter_radius_m: 0.0,
+            translational_speed_m_per_s: 0.0,
+            rate_scale: 0.0,
+            damping: 0.0,
+            tool_friction: 0.0,
+            threads: 0,
+            specimen_file: std::ptr::null(),
+            specimen_cache: std::ptr::null(),
+        },
+        after: 0.001,
     };
-    assert_eq!(
-        std::mem::size_of::<SceneV0_1>() + std::mem::size_of::<f64>(),
-        std::mem::size_of::<rockcut_scene>()
-    );
-    let from_old = cut((&raw const old).cast::<rockcut_scene>());
+    ok(rockcut_scene_default(
+        (&raw mut old.scene).cast::<rockcut_scene>(),
+    ));
+    assert_eq!(old.scene.struct_size, std::mem::size_of::<SceneV0_1>());
+    assert_eq!(old.after, 0.001, "nothing written past the 0.1 struct");
+    assert_eq!(old.scene.tip_width_m, c.tip_width_m, "the defaults filled");
+    old.scene.grain_scale = c.grain_scale;
+    old.scene.block_width_m = c.block_width_m;
+    old.scene.block_height_m = c.block_height_m;
+    old.scene.seed = c.seed;
+    old.scene.penetration_m = c.penetration_m;
+    old.scene.spacing_m = c.spacing_m;
+    old.scene.rate_scale = c.rate_scale;
+    let from_old = cut((&raw const old.scene).cast::<rockcut_scene>());
     assert_eq!(from_old, sharp, "0.1's layout reads as a sharp cutter");
 
-    let mut wrong = old;
+    let mut wrong = old.scene;
     wrong.struct_size += 4;
     let mut result = rockcut_cut_result::default();
     assert_eq!(
         rockcut_cut_run((&raw const wrong).cast::<rockcut_scene>(), &mut result),
+        rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT
+    );
+    assert_eq!(
+        rockcut_scene_init(&mut c, std::mem::size_of::<rockcut_scene>() + 8),
         rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT
     );
 }

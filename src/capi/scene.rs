@@ -1,7 +1,7 @@
 //! The scene as a C struct: the twin of `scene::description::Scene` with the settings a C
 //! host sets, and the disc-cutter depth profile a host drives a rig along.
 
-use super::{Failure, call, in_ref, in_str, rockcut_status, write_out};
+use super::{Failure, call, in_ref, in_str, rockcut_status};
 use crate::ffi_ptr;
 use crate::scene::cutter::Profile;
 use crate::scene::description::{MaterialChoice, Scene};
@@ -10,12 +10,14 @@ use std::ffi::c_char;
 use std::path::PathBuf;
 
 /// The settings of a cutting scene (SI units). Fill it with `rockcut_scene_default`, change
-/// what you need, and pass it by pointer; the library copies what it uses.
+/// what you need, and pass it by pointer; the library copies what it uses. The struct grows
+/// only at its end, and the library reads and writes only the `struct_size` bytes a host
+/// knows, so a host built against an older header goes on working.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct rockcut_scene {
-    /// `sizeof(rockcut_scene)`, set by `rockcut_scene_default`: a host built against another
-    /// layout of this struct is told so instead of being misread.
+    /// `sizeof(rockcut_scene)` as the host was compiled, set by `rockcut_scene_default`: the
+    /// layouts of this and earlier versions are read as such; any other size is refused.
     pub struct_size: usize,
     /// A built-in material name ("idaho-basalt") or a material file (.toml/.json); NULL: the
     /// default. Copied during the call.
@@ -55,20 +57,59 @@ pub struct rockcut_scene {
     pub edge_radius_m: f64,
 }
 
-/// `sizeof(rockcut_scene)` in 0.1, the layout that ended at `specimen_cache`.
+/// `sizeof(rockcut_scene)` in 0.1, whose layout ended at `specimen_cache`: the struct's
+/// alignment is that of its 8-byte fields, so 0.1's size is where `edge_radius_m` begins.
 const SCENE_SIZE_V0_1: usize = std::mem::offset_of!(rockcut_scene, edge_radius_m);
+const _: () = assert!(SCENE_SIZE_V0_1 % std::mem::align_of::<rockcut_scene>() == 0);
+#[cfg(target_pointer_width = "64")]
+const _: () = assert!(SCENE_SIZE_V0_1 == 144);
 
-/// Fills `scene` with the defaults: idaho-basalt at grain scale 2 in the paper's 20 × 7 cm
-/// block, p = 4 mm, s = 40 mm, 8.4 mm tip, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread.
+/// The layout size a host passed, if it is one this library knows.
+fn known_scene_size(size: usize, field: &str) -> Result<usize, Failure> {
+    let current = std::mem::size_of::<rockcut_scene>();
+    if size == current || size == SCENE_SIZE_V0_1 {
+        return Ok(size);
+    }
+    Err(Failure::new(
+        rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT,
+        format!(
+            "invalid value for `{field}`: {size} (allowed: {current}, this library's \
+             sizeof(rockcut_scene), or {SCENE_SIZE_V0_1}, version 0.1's; fill the struct with \
+             rockcut_scene_default)"
+        ),
+    ))
+}
+
+/// Fills the first `struct_size` bytes of `scene` with the defaults, `struct_size` included:
+/// idaho-basalt at grain scale 2 in the paper's 20 × 7 cm block, p = 4 mm, s = 40 mm, 8.4 mm
+/// tip with sharp edges, Rc 63.5 mm at 0.254 m/s, rate scale 25, 1 thread. `struct_size` is
+/// the `sizeof(rockcut_scene)` the host was compiled with, which the header's
+/// `rockcut_scene_default(scene)` macro passes.
 #[unsafe(no_mangle)]
-pub extern "C" fn rockcut_scene_default(scene: *mut rockcut_scene) -> rockcut_status {
-    call("rockcut_scene_default", || {
-        write_out(scene, rockcut_scene::default(), "scene")
+pub extern "C" fn rockcut_scene_init(
+    scene: *mut rockcut_scene,
+    struct_size: usize,
+) -> rockcut_status {
+    call("rockcut_scene_init", || {
+        let size = known_scene_size(struct_size, "struct_size")?;
+        let defaults = rockcut_scene {
+            struct_size: size,
+            ..rockcut_scene::default()
+        };
+        ffi_ptr::write_prefix(scene, &defaults, size).ok_or_else(|| Failure::null("scene"))
     })
 }
 
+/// Version 0.1's entry point, kept for programs built against 0.1: it fills 0.1's layout
+/// (without `edge_radius_m`). Code compiled against this header calls `rockcut_scene_init`
+/// instead, through the macro of the same name below.
+#[unsafe(no_mangle)]
+pub extern "C" fn rockcut_scene_default(scene: *mut rockcut_scene) -> rockcut_status {
+    rockcut_scene_init(scene, SCENE_SIZE_V0_1)
+}
+
 impl Default for rockcut_scene {
-    /// What `rockcut_scene_default` writes.
+    /// What `rockcut_scene_init` writes for this library's layout.
     fn default() -> Self {
         to_c(&Scene::default())
     }
@@ -109,18 +150,10 @@ fn to_c(s: &Scene) -> rockcut_scene {
 /// The scene behind a host's struct pointer, validated. A host built against an older header
 /// passes that layout's `struct_size`; the fields it does not know keep their defaults.
 pub(crate) fn scene_from_c(scene: *const rockcut_scene) -> Result<Scene, Failure> {
-    let size = *in_ref(scene.cast::<usize>(), "scene")?;
-    let current = std::mem::size_of::<rockcut_scene>();
-    if size != current && size != SCENE_SIZE_V0_1 {
-        return Err(Failure::new(
-            rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT,
-            format!(
-                "invalid value for `scene.struct_size`: {size} (allowed: {current}, this library's \
-                 sizeof(rockcut_scene), or {SCENE_SIZE_V0_1}, version 0.1's; fill the struct with \
-                 rockcut_scene_default)"
-            ),
-        ));
-    }
+    let size = known_scene_size(
+        *in_ref(scene.cast::<usize>(), "scene")?,
+        "scene.struct_size",
+    )?;
     let c = ffi_ptr::read_prefix(scene, size, rockcut_scene::default())
         .ok_or_else(|| Failure::null("scene"))?;
     scene_from_fields(&c)
