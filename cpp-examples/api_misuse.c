@@ -114,6 +114,8 @@ int main(int argc, char **argv) {
      * as that layout: its bad penetration is what gets refused. */
     scene_v0_1 *old = malloc(sizeof *old);
     if (old == NULL) return 2;
+    EXPECT((rockcut_scene_default)(NULL), ROCKCUT_ERR_NULL_POINTER);
+    expect_mentions("0.1's entry point named", "rockcut_scene_default");
     EXPECT((rockcut_scene_default)((rockcut_scene *)old), ROCKCUT_OK);
     if (old->struct_size != sizeof *old || old->tip_width_m != scene.tip_width_m) {
       fprintf(stderr, "FAIL 0.1 defaults: struct_size %zu\n", old->struct_size);

@@ -1,7 +1,7 @@
 //! The scene as a C struct: the twin of `scene::description::Scene` with the settings a C
 //! host sets, and the disc-cutter depth profile a host drives a rig along.
 
-use super::{Failure, call, in_ref, in_str, rockcut_status};
+use super::{CallResult, Failure, call, in_ref, in_str, rockcut_status};
 use crate::ffi_ptr;
 use crate::scene::cutter::Profile;
 use crate::scene::description::{MaterialChoice, Scene};
@@ -90,14 +90,7 @@ pub extern "C" fn rockcut_scene_init(
     scene: *mut rockcut_scene,
     struct_size: usize,
 ) -> rockcut_status {
-    call("rockcut_scene_init", || {
-        let size = known_scene_size(struct_size, "struct_size")?;
-        let defaults = rockcut_scene {
-            struct_size: size,
-            ..rockcut_scene::default()
-        };
-        ffi_ptr::write_prefix(scene, &defaults, size).ok_or_else(|| Failure::null("scene"))
-    })
+    call("rockcut_scene_init", || fill_defaults(scene, struct_size))
 }
 
 /// Version 0.1's entry point, kept for programs built against 0.1: it fills 0.1's layout
@@ -105,7 +98,19 @@ pub extern "C" fn rockcut_scene_init(
 /// instead, through the macro of the same name below.
 #[unsafe(no_mangle)]
 pub extern "C" fn rockcut_scene_default(scene: *mut rockcut_scene) -> rockcut_status {
-    rockcut_scene_init(scene, SCENE_SIZE_V0_1)
+    call("rockcut_scene_default", || {
+        fill_defaults(scene, SCENE_SIZE_V0_1)
+    })
+}
+
+/// Writes the defaults of the layout `struct_size` bytes long to the host's struct.
+fn fill_defaults(scene: *mut rockcut_scene, struct_size: usize) -> CallResult {
+    let size = known_scene_size(struct_size, "struct_size")?;
+    let defaults = rockcut_scene {
+        struct_size: size,
+        ..rockcut_scene::default()
+    };
+    ffi_ptr::write_prefix(scene, &defaults, size).ok_or_else(|| Failure::null("scene"))
 }
 
 impl Default for rockcut_scene {
