@@ -1,7 +1,8 @@
 //! Throughput of the DEM core: a bonded UCS specimen of the paper's size (5.2 × 10.4 cm,
 //! radii 0.30–0.49 mm, about 9,000 disks) compressed by platens for a fixed number of steps,
 //! at 1 and 2 threads. Prints wall time and particle-steps per second, and checks that both
-//! thread counts give bit-identical states.
+//! thread counts give bit-identical states. The state's hash lets a change to the core be checked
+//! for an unchanged trajectory: same hash, same positions and velocities to the bit.
 //!
 //! `cargo bench --bench ucs_throughput [-- STEPS]`
 
@@ -88,7 +89,17 @@ fn main() {
         states.push((bits, sim.ledger));
     }
     println!(
-        "1 vs 2 threads bit-identical: {}",
-        if states[0] == states[1] { "yes" } else { "NO" }
+        "1 vs 2 threads bit-identical: {}; state hash {:016x}",
+        if states[0] == states[1] { "yes" } else { "NO" },
+        fnv1a(&states[0].0)
     );
+}
+
+/// FNV-1a over the state's bits: a fingerprint of the trajectory, not a cryptographic hash.
+fn fnv1a(bits: &[u64]) -> u64 {
+    bits.iter()
+        .flat_map(|b| b.to_le_bytes())
+        .fold(0xcbf2_9ce4_8422_2325, |h, byte| {
+            (h ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+        })
 }

@@ -15,8 +15,8 @@
 
 use crate::blob;
 use crate::contact::{
-    BondBreak, BondState, Contact, ContactLaw, ContactOutcome, PairKinematics, pair_kinematics,
-    update_contact,
+    BondBreak, BondState, Contact, ContactLaw, ContactOutcome, PairKinematics, PreparedLaw,
+    pair_kinematics, update_contact,
 };
 use crate::energy::EnergyLedger;
 use crate::error::{Error, Result, check_positive, check_range};
@@ -125,7 +125,7 @@ struct PairMemo {
 /// What one step's pair-force chunks share.
 struct PairContext<'a> {
     particles: &'a Particles,
-    law: ContactLaw,
+    law: PreparedLaw,
     dt: Real,
     step: u64,
     time_s: Real,
@@ -708,7 +708,7 @@ impl Simulation {
         let p = &self.particles;
         let ctx = PairContext {
             particles: p,
-            law: self.law,
+            law: self.law.prepared(),
             dt,
             step: self.step,
             time_s: self.time_s,
@@ -835,11 +835,11 @@ impl Simulation {
                     let mut shear = 0.0;
                     for &e in incidence.of(id) {
                         let pf = &pair_forces[(e >> 1) as usize];
-                        if e & 1 == 1 {
-                            f += pf.on_j;
-                        } else {
-                            f -= pf.on_j;
-                        }
+                        // A sign, not a branch: which end of its pair a particle is has no
+                        // pattern, so a branch here is mispredicted about half the time.
+                        // `f + (−1)·x` is `f − x` to the bit.
+                        let end = if e & 1 == 1 { 1.0 } else { -1.0 };
+                        f += pf.on_j * end;
                         shear += pf.shear;
                     }
                     let mut m = -radius[id] * shear;

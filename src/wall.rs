@@ -154,7 +154,8 @@ pub fn update_wall_contact(
         tensile_strength: 0.0,
         shear_strength: 0.0,
         friction: wall.friction,
-    };
+    }
+    .prepared();
     let mut bond = crate::contact::BondState::Unbonded;
     crate::contact::update_contact(&law, shear_force, &mut bond, kin, dt)
 }
