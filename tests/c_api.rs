@@ -183,6 +183,33 @@ fn every_misuse_gets_its_status_and_message() {
     assert!(output.contains("passed: 0 failure(s)"), "{output}");
 }
 
+/// Programs ask for the library by its ABI's major version (its soname), and the install tree
+/// answers to that name, so a later library of the same major version replaces it in place.
+#[test]
+fn linked_programs_need_the_library_by_its_major_version() {
+    let (prefix, build) = built();
+    let lib = prefix.join("lib");
+    let soname = format!("librockcut.so.{}", env!("CARGO_PKG_VERSION_MAJOR"));
+    let dynamic = |path: &Path| run(Command::new("readelf").arg("-d").arg(path));
+    let library = lib.join(format!("librockcut.so.{}", env!("CARGO_PKG_VERSION")));
+    let own = dynamic(&library);
+    assert!(
+        own.contains(&format!("Library soname: [{soname}]")),
+        "{own}"
+    );
+    for example in ["lcm_rig", "lcm_rig_cpp"] {
+        let needs = dynamic(&build.join(example));
+        assert!(
+            needs.contains(&format!("Shared library: [{soname}]")),
+            "{example}: {needs}"
+        );
+    }
+    for name in [soname.as_str(), "librockcut.so"] {
+        let resolved = std::fs::canonicalize(lib.join(name)).unwrap();
+        assert_eq!(resolved, std::fs::canonicalize(&library).unwrap(), "{name}");
+    }
+}
+
 #[test]
 fn pkg_config_finds_the_library() {
     let (prefix, _) = built();

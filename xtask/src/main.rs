@@ -144,12 +144,19 @@ fn install(prefix: &Path) -> Result<()> {
             .map(|_| ())
             .map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))
     };
-    copy(&library, &lib.join("librockcut.so"))?;
+    let version = version()?;
+    let major = version.split('.').next().unwrap_or("0").to_string();
+    // The usual chain: the file by full version, its soname by major version (what linked
+    // programs ask for), and the bare name the linker's `-lrockcut` finds.
+    let file = format!("librockcut.so.{version}");
+    let soname = format!("librockcut.so.{major}");
+    copy(&library, &lib.join(&file))?;
+    symlink(&file, &lib.join(&soname))?;
+    symlink(&soname, &lib.join("librockcut.so"))?;
     copy(
         &root().join("include/rockcut.h"),
         &include.join("rockcut.h"),
     )?;
-    let version = version()?;
     let write = |path: PathBuf, text: String| {
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
@@ -163,13 +170,26 @@ fn install(prefix: &Path) -> Result<()> {
             prefix.display()
         ),
     )?;
-    write(cmake.join("rockcutConfig.cmake"), CMAKE_CONFIG.to_string())?;
+    write(
+        cmake.join("rockcutConfig.cmake"),
+        CMAKE_CONFIG.replace("@SONAME@", &soname),
+    )?;
     write(
         cmake.join("rockcutConfigVersion.cmake"),
         CMAKE_VERSION.replace("@VERSION@", &version),
     )?;
     println!("installed rockcut {version} under {}", prefix.display());
     Ok(())
+}
+
+/// `link` → `target` (relative), replacing what an earlier install left there.
+fn symlink(target: &str, link: &Path) -> Result<()> {
+    match std::fs::remove_file(link) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(format!("{}: {e}", link.display())),
+    }
+    std::os::unix::fs::symlink(target, link).map_err(|e| format!("{}: {e}", link.display()))
 }
 
 /// The CMake package: `find_package(rockcut CONFIG REQUIRED)` gives the target
@@ -180,7 +200,7 @@ if(NOT TARGET rockcut::rockcut)
   add_library(rockcut::rockcut SHARED IMPORTED)
   set_target_properties(rockcut::rockcut PROPERTIES
     IMPORTED_LOCATION "${_rockcut_prefix}/lib/librockcut.so"
-    IMPORTED_SONAME "librockcut.so"
+    IMPORTED_SONAME "@SONAME@"
     INTERFACE_INCLUDE_DIRECTORIES "${_rockcut_prefix}/include")
 endif()
 set(rockcut_FOUND TRUE)
