@@ -4,15 +4,16 @@
 #
 #   benches/table2.sh [rate-scale] [grain-scale] [extra rockcut-cut flags]
 #        (defaults 12.5 and 1; writes results/table2-r<R>/, or results/table2-r<R>-g<G>/
-#         for a grain scale other than 1; e.g. `benches/table2.sh 1 2`: the real disc speed
-#         on the coarser block, about 1.5 h on two cores)
+#         for a grain scale other than 1, and the extra flags in the folder's name, e.g.
+#         results/table2-r1-edge-radius-mm-1/ for `benches/table2.sh 1 1 --edge-radius-mm 1`;
+#         `benches/table2.sh 1 2`: the real disc speed on the coarser block, about 1.5 h on
+#         two cores)
 #
 # Each case writes cut.json (with wall_time_s and steps), the force curves, the pictures and
 # final_state.bin. Particle-steps per second = particles × steps / wall_time_s. Cases save a
 # checkpoint every 10 minutes: run the script again after a stop and each unfinished case goes
 # on from its checkpoint (rate scale 1 takes hours per case). wall_time_s is then the last
-# leg's. A finished case is skipped whatever the extra flags: give another run its own rate
-# scale folder, or move results/table2-r<R>/ away first.
+# leg's. A finished case is skipped: the folder's name holds every setting the script is given.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-12.5}
@@ -22,6 +23,7 @@ cargo build --release --quiet
 bin=target/release/rockcut
 out=results/table2-r$R
 [[ $G == 1 ]] || out=$out-g$G
+for flag in "${extra[@]}"; do out=$out-${flag#--}; done
 mkdir -p "$out"
 run() { # penetration-mm spacing-mm
   local dir=$out/p$1-s$2
