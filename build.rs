@@ -3,6 +3,7 @@
 //! version, the C ABI changing only with it (docs/c-api.md), and never one of another.
 
 fn main() {
+    println!("cargo:rerun-if-changed=build.rs");
     let major = std::env::var("CARGO_PKG_VERSION_MAJOR").expect("cargo sets the version");
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
         println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,librockcut.so.{major}");

@@ -13,7 +13,10 @@
 # final_state.bin. Particle-steps per second = particles × steps / wall_time_s. Cases save a
 # checkpoint every 10 minutes: run the script again after a stop and each unfinished case goes
 # on from its checkpoint (rate scale 1 takes hours per case). wall_time_s is then the last
-# leg's. A finished case is skipped: the folder's name holds every setting the script is given.
+# leg's. A finished case is skipped: the folder's name holds every setting the script is given,
+# as written (`--edge-radius-mm 1` and `--edge-radius-mm=1` are two folders; a `/` in a value
+# becomes `_`). The first case, which makes the block, runs alone on two threads; the other
+# seven run two at a time on one thread each (threads do not change the numbers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=${1:-12.5}
@@ -23,19 +26,22 @@ cargo build --release --quiet
 bin=target/release/rockcut
 out=results/table2-r$R
 [[ $G == 1 ]] || out=$out-g$G
-for flag in "${extra[@]}"; do out=$out-${flag#--}; done
+for flag in "${extra[@]}"; do
+  flag=${flag#--}
+  out=$out-${flag//\//_}
+done
 mkdir -p "$out"
-run() { # penetration-mm spacing-mm
-  local dir=$out/p$1-s$2
+run() { # penetration-mm spacing-mm [threads]
+  local dir=$out/p$1-s$2 threads=${3:-1}
   [[ -f $dir/cut.json ]] && return
   local resume=()
   [[ -f $dir/checkpoint.bin ]] && resume=(--resume)
-  "$bin" cut --grain-scale "$G" --rate-scale "$R" --threads 1 --penetration-mm "$1" \
+  "$bin" cut --grain-scale "$G" --rate-scale "$R" --threads "$threads" --penetration-mm "$1" \
     --spacing-mm "$2" --specimen-cache specimens --out "$dir" "${extra[@]}" "${resume[@]}" \
     >> "$dir.log" 2>&1
 }
 # The block is generated once (by the first case) and then read from specimens/.
-run 4 40
+run 4 40 2
 queue_a() { run 4 30; run 5 40; run 5 55; }
 queue_b() { run 4 50; run 4 63.5; run 5 50; run 5 61; }
 queue_a & queue_b & wait

@@ -99,10 +99,12 @@ impl ContactLaw {
 /// A contact law with `1 / (2k)` of each spring, so that the energy terms of every contact in
 /// every step multiply instead of divide (the divisions took 12 % of a profile of the UCS
 /// benchmark; without them it runs 9 % faster on one thread).
-/// Only energies use them: forces, and so trajectories, do not depend on them.
+/// Only energies use them, so no force changes with them; what reads the energies (the
+/// quench of specimen generation stops on a ratio of two) could in principle stop a step
+/// apart from the dividing build.
 #[derive(Debug, Clone, Copy)]
 pub struct PreparedLaw {
-    pub law: ContactLaw,
+    law: ContactLaw,
     half_compliance_n: Real,
     half_compliance_s: Real,
 }

@@ -1,7 +1,8 @@
 //! The command line's main job on a small coarse block: `rockcut sweep` writes, besides its
 //! summary, each case's folder as `rockcut cut` writes it (the same numbers, also through
 //! `--seeds`, with the scene it was cut with), `rockcut chips` counts a sweep case again from
-//! its saved state, and a bad spacing list or cutter setting is refused before anything runs.
+//! its saved state, a cut run into a log file reports its progress there, and a bad spacing
+//! list or cutter setting is refused before anything runs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -149,7 +150,7 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
     // case's numbers, all of them.
     let ours = numbers_of(&sweep.join("s30mm/cut.json"));
     let alone = dir.join("cut");
-    common::run(
+    let (_, log) = common::run(
         rockcut(
             "cut",
             &dir,
@@ -166,6 +167,12 @@ fn the_sweep_writes_every_case_as_a_cut_and_chips_recounts_one() {
         .arg(&alone),
     );
     assert_eq!(numbers_of(&alone.join("cut.json")), ours);
+    // With stderr not a terminal (a log file), the cut says how far it has come.
+    assert!(
+        log.lines()
+            .any(|l| l.contains("pass 1: penetration") && l.contains("% of the cut")),
+        "no progress line in the log:\n{log}"
+    );
     let seeded = dir.join("seeded");
     common::run(
         rockcut(

@@ -11,7 +11,9 @@ use rockcut::output::{csv::write_csv, picture, vtk};
 use rockcut::rig::CuttingRig;
 use rockcut::scene::cutter::Profile;
 use rockcut::scene::dcb::DcbParams;
-use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups};
+use rockcut::scene::lcm::{
+    Chipping, ForcePoint, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups,
+};
 use rockcut::sim::{SimConfig, Simulation};
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
 use rockcut::sweep::{CaseObserver, run_sweep};
@@ -721,14 +723,11 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     let every = Duration::from_secs_f64(60.0 * args.checkpoint_every_min);
     let mut last_saved = Instant::now();
     let bar = spinner("cutting");
+    let mut progress =
+        CutProgress::new(2.0 * params.pass().duration_s(), rig.simulation().time_s());
     let mut picture_error = None;
     let run = continue_lcm(rig, &params, CHECKPOINT_STEPS, &mut |event| match event {
-        LcmEvent::Point(k, q) => bar.set_message(format!(
-            "pass {}: penetration {:.2} mm, normal force {:.1} kN/m",
-            k + 1,
-            1e3 * q.penetration_m,
-            q.normal_force_n_per_m / 1e3
-        )),
+        LcmEvent::Point(k, q) => progress.report(&bar, k, q),
         LcmEvent::PassDone(k, sim, debris) => {
             if let Err(e) = write_pass_pictures(&args.out, k, sim, debris) {
                 picture_error.get_or_insert(e);
@@ -755,6 +754,75 @@ fn run_cut(args: &CutArgs) -> Result<(), Error> {
     checkpoint.remove()?;
     print_written(&args.out, started);
     Ok(())
+}
+
+/// How far a cut has come, on the spinner and, when stderr is not a terminal (a cut of hours
+/// run under nohup or a batch system), as a line in the log every few minutes.
+struct CutProgress {
+    /// Simulated time of both passes (s).
+    planned_s: f64,
+    /// Simulated time when this run started (s; more than 0 for a resumed cut).
+    resumed_at_s: f64,
+    started: Instant,
+    last_line: Option<Instant>,
+}
+
+impl CutProgress {
+    /// Wall time between two log lines.
+    const LINE_EVERY: Duration = Duration::from_secs(300);
+
+    fn new(planned_s: f64, resumed_at_s: f64) -> Self {
+        Self {
+            planned_s,
+            resumed_at_s,
+            started: Instant::now(),
+            last_line: None,
+        }
+    }
+
+    fn report(&mut self, bar: &ProgressBar, pass: usize, point: &ForcePoint) {
+        let done = (point.time_s / self.planned_s).clamp(0.0, 1.0);
+        let rate = (point.time_s - self.resumed_at_s) / self.started.elapsed().as_secs_f64();
+        let left = if rate > 0.0 {
+            format!(
+                ", about {} left",
+                wall_time((self.planned_s - point.time_s).max(0.0) / rate)
+            )
+        } else {
+            String::new()
+        };
+        let line = format!(
+            "pass {}: penetration {:.2} mm, normal force {:.1} kN/m; {:.1} % of the cut{left}",
+            pass + 1,
+            1e3 * point.penetration_m,
+            point.normal_force_n_per_m / 1e3,
+            100.0 * done
+        );
+        if !bar.is_hidden() {
+            bar.set_message(line);
+        } else if self
+            .last_line
+            .is_none_or(|at| at.elapsed() >= Self::LINE_EVERY)
+        {
+            eprintln!(
+                "[{}] {line}",
+                wall_time(self.started.elapsed().as_secs_f64())
+            );
+            self.last_line = Some(Instant::now());
+        }
+    }
+}
+
+/// A wall time for people: `42 s`, `17 min`, `2 h 05 min`.
+fn wall_time(seconds: f64) -> String {
+    let minutes = (seconds / 60.0).round() as u64;
+    if seconds < 60.0 {
+        format!("{seconds:.0} s")
+    } else if minutes < 60 {
+        format!("{minutes} min")
+    } else {
+        format!("{} h {:02} min", minutes / 60, minutes % 60)
+    }
 }
 
 /// The pictures of the block after pass `k` (chips coloured, broken bonds marked).

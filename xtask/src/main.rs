@@ -150,7 +150,12 @@ fn install(prefix: &Path) -> Result<()> {
     // programs ask for), and the bare name the linker's `-lrockcut` finds.
     let file = format!("librockcut.so.{version}");
     let soname = format!("librockcut.so.{major}");
-    copy(&library, &lib.join(&file))?;
+    // Copied beside and renamed into place, so that a program running on an earlier install
+    // keeps the file it mapped instead of seeing it overwritten under it.
+    let staged = lib.join(format!(".{file}.new"));
+    copy(&library, &staged)?;
+    std::fs::rename(&staged, lib.join(&file))
+        .map_err(|e| format!("{} → {file}: {e}", staged.display()))?;
     symlink(&file, &lib.join(&soname))?;
     symlink(&soname, &lib.join("librockcut.so"))?;
     copy(
@@ -172,7 +177,9 @@ fn install(prefix: &Path) -> Result<()> {
     )?;
     write(
         cmake.join("rockcutConfig.cmake"),
-        CMAKE_CONFIG.replace("@SONAME@", &soname),
+        CMAKE_CONFIG
+            .replace("@FILE@", &file)
+            .replace("@SONAME@", &soname),
     )?;
     write(
         cmake.join("rockcutConfigVersion.cmake"),
@@ -199,7 +206,7 @@ get_filename_component(_rockcut_prefix "${CMAKE_CURRENT_LIST_DIR}/../../.." ABSO
 if(NOT TARGET rockcut::rockcut)
   add_library(rockcut::rockcut SHARED IMPORTED)
   set_target_properties(rockcut::rockcut PROPERTIES
-    IMPORTED_LOCATION "${_rockcut_prefix}/lib/librockcut.so"
+    IMPORTED_LOCATION "${_rockcut_prefix}/lib/@FILE@"
     IMPORTED_SONAME "@SONAME@"
     INTERFACE_INCLUDE_DIRECTORIES "${_rockcut_prefix}/include")
 endif()
