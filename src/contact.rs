@@ -101,7 +101,7 @@ impl ContactLaw {
 /// benchmark; without them it runs 9 % faster on one thread).
 /// Only energies use them, so no force changes with them; what reads the energies (the
 /// quench of specimen generation stops on a ratio of two) could in principle stop a step
-/// apart from the dividing build.
+/// apart from the dividing build (the LCM blocks checked came out the same, byte for byte).
 #[derive(Debug, Clone, Copy)]
 pub struct PreparedLaw {
     law: ContactLaw,
