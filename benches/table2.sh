@@ -50,7 +50,9 @@ for f in "$out"/*/cut.json; do
 import json, sys
 d = json.load(open(sys.argv[1]))
 rate = d["particles"] * d["steps"] / d["wall_time_s"]
+main = d["main_chip_area_m2"]
+over_main = f', work / main chip {d["total_work_j_per_m"] / main:.3e} J/m³' if main else ''
 print(f'{sys.argv[1]}: {d["total_work_j_per_m"]:.0f} J/m, chips {d["chip_area_m2"]:.3e} m², '
-      f'{d["chipping"]}, {d["wall_time_s"]:.0f} s, {rate:.3e} particle-steps/s')
+      f'{d["chipping"]}{over_main}, {d["wall_time_s"]:.0f} s, {rate:.3e} particle-steps/s')
 PY
 done
