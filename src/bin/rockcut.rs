@@ -780,7 +780,22 @@ impl CutProgress {
         }
     }
 
+    /// Shows where the cut is: on the spinner at every point, in a log every `LINE_EVERY`
+    /// (a point between two lines is not even formatted).
     fn report(&mut self, bar: &ProgressBar, pass: usize, point: &ForcePoint) {
+        if !bar.is_hidden() {
+            bar.set_message(self.line(pass, point));
+        } else if self
+            .last_line
+            .is_none_or(|at| at.elapsed() >= Self::LINE_EVERY)
+        {
+            let elapsed = wall_time(self.started.elapsed().as_secs_f64());
+            eprintln!("[{elapsed}] {}", self.line(pass, point));
+            self.last_line = Some(Instant::now());
+        }
+    }
+
+    fn line(&self, pass: usize, point: &ForcePoint) -> String {
         let done = (point.time_s / self.planned_s).clamp(0.0, 1.0);
         let rate = (point.time_s - self.resumed_at_s) / self.started.elapsed().as_secs_f64();
         let left = if rate > 0.0 {
@@ -791,25 +806,13 @@ impl CutProgress {
         } else {
             String::new()
         };
-        let line = format!(
+        format!(
             "pass {}: penetration {:.2} mm, normal force {:.1} kN/m; {:.1} % of the cut{left}",
             pass + 1,
             1e3 * point.penetration_m,
             point.normal_force_n_per_m / 1e3,
             100.0 * done
-        );
-        if !bar.is_hidden() {
-            bar.set_message(line);
-        } else if self
-            .last_line
-            .is_none_or(|at| at.elapsed() >= Self::LINE_EVERY)
-        {
-            eprintln!(
-                "[{}] {line}",
-                wall_time(self.started.elapsed().as_secs_f64())
-            );
-            self.last_line = Some(Instant::now());
-        }
+        )
     }
 }
 
