@@ -97,11 +97,38 @@ pub fn check_range(field: &str, value: f64, lo: f64, hi: f64, allowed: &str) -> 
     }
 }
 
-/// Checks that `value` is finite and strictly positive.
+/// Checks that `value` is finite and strictly positive. Subnormal values are refused: their
+/// reciprocals (a stiffness's compliance, a radius's curvature) overflow to infinity.
 pub fn check_positive(field: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
+    if value.is_normal() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(field, value, "a finite number > 0"))
+        Err(Error::invalid(
+            field,
+            value,
+            "a finite number >= 2.2250738585072014e-308 (the smallest normal f64)",
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn check_positive_refuses_values_whose_reciprocal_overflows() {
+        assert!(check_positive("k", f64::MIN_POSITIVE).is_ok());
+        for bad in [
+            0.0,
+            -1.0,
+            f64::MIN_POSITIVE / 2.0,
+            5e-324,
+            f64::INFINITY,
+            f64::NAN,
+        ] {
+            let message = check_positive("wall.kn", bad).unwrap_err().to_string();
+            assert!(message.contains("`wall.kn`"), "{message}");
+            assert!(message.contains("smallest normal"), "{message}");
+        }
     }
 }
