@@ -228,6 +228,9 @@ struct Derived {
     wall_kinematics: Vec<PairKinematics>,
     /// Total force on each wall, reused every step.
     wall_totals: Vec<Vec2>,
+    /// Each wall's contact law, prepared once a step (a wall's stiffnesses are public, so a law
+    /// kept across steps could go stale).
+    wall_laws: Vec<PreparedLaw>,
     /// Smallest radius, for the per-step divergence test.
     min_radius: Real,
 }
@@ -755,6 +758,9 @@ impl Simulation {
         let wall_force = &mut self.derived.wall_totals;
         wall_force.clear();
         wall_force.resize(walls.len(), Vec2::zeros());
+        let laws = &mut self.derived.wall_laws;
+        laws.clear();
+        laws.extend(walls.iter().map(Wall::contact_law));
         let kins = &mut self.derived.wall_kinematics;
         let mut first = 0;
         for run in self
@@ -774,7 +780,8 @@ impl Simulation {
                 }
                 let wall = &walls[run[c].wall as usize];
                 let kin = &kins[c];
-                let o = update_wall_contact(wall, &mut run[c].shear_force, kin, dt);
+                let law = &laws[run[c].wall as usize];
+                let o = update_wall_contact(law, &mut run[c].shear_force, kin, dt);
                 let f = kin.normal * o.normal_force + perp(kin.normal) * o.shear_force;
                 out[first + c] = WallForce {
                     on_particle: f,

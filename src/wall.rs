@@ -1,7 +1,7 @@
 //! Rigid walls: straight segments with prescribed velocity whose contact force is measured.
 //! Platens, box sides and the indenter's faces are all walls.
 
-use crate::contact::{ContactOutcome, PairKinematics};
+use crate::contact::{ContactLaw, ContactOutcome, PairKinematics, PreparedLaw};
 use crate::math::{Real, Vec2, perp};
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +61,18 @@ impl Wall {
             convex_body: Some(id),
             ..self
         }
+    }
+
+    /// The unbonded linear + slip law of a particle against this wall.
+    pub fn contact_law(&self) -> PreparedLaw {
+        ContactLaw {
+            kn: self.kn,
+            ks: self.ks,
+            tensile_strength: 0.0,
+            shear_strength: 0.0,
+            friction: self.friction,
+        }
+        .prepared()
     }
 
     /// Closest point of the segment to `p`.
@@ -141,21 +153,14 @@ pub(crate) fn acts(
     })
 }
 
-/// The unbonded linear + slip law of a particle against a wall.
+/// The unbonded linear + slip law of a particle against a wall whose law is `law`
+/// ([`Wall::contact_law`]).
 pub fn update_wall_contact(
-    wall: &Wall,
+    law: &PreparedLaw,
     shear_force: &mut Real,
     kin: &PairKinematics,
     dt: Real,
 ) -> ContactOutcome {
-    let law = crate::contact::ContactLaw {
-        kn: wall.kn,
-        ks: wall.ks,
-        tensile_strength: 0.0,
-        shear_strength: 0.0,
-        friction: wall.friction,
-    }
-    .prepared();
     let mut bond = crate::contact::BondState::Unbonded;
-    crate::contact::update_contact(&law, shear_force, &mut bond, kin, dt)
+    crate::contact::update_contact(law, shear_force, &mut bond, kin, dt)
 }
