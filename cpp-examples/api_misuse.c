@@ -239,6 +239,9 @@ int main(int argc, char **argv) {
   EXPECT(rockcut_sweep_run(&scene, spacings, 2, 1, &result, NULL), ROCKCUT_ERR_NULL_POINTER);
   EXPECT(rockcut_sweep_run(&scene, spacings, 0, 1, &result, &optimum),
          ROCKCUT_ERR_INVALID_ARGUMENT);
+  /* A count far beyond the array is refused before the array is read (valgrind would see). */
+  EXPECT(rockcut_sweep_run(&scene, spacings, 100000000, 1, &result, &optimum),
+         ROCKCUT_ERR_INVALID_ARGUMENT);
   spacings[0] = nan;
   EXPECT(rockcut_sweep_run(&scene, spacings, 1, 1, &result, &optimum),
          ROCKCUT_ERR_INVALID_ARGUMENT);

@@ -53,10 +53,14 @@ pub(crate) fn read_mut<'a, T>(ptr: *mut T) -> Option<&'a mut T> {
     usable(ptr).then(|| unsafe { &mut *ptr })
 }
 
-/// The `len` items at `ptr` (any pointer, even NULL, for `len` 0).
+/// The `len` items at `ptr` (any pointer, even NULL, for `len` 0); `None` also for a `len` no
+/// array can have (more than `isize::MAX` bytes).
 pub(crate) fn read_slice<'a, T>(ptr: *const T, len: usize) -> Option<&'a [T]> {
     if len == 0 {
         return Some(&[]);
+    }
+    if len.checked_mul(size_of::<T>().max(1))? > isize::MAX as usize {
+        return None;
     }
     // SAFETY: non-NULL and aligned; the caller promises `len` initialised items at `ptr`, not
     // written to during the call.
@@ -90,7 +94,8 @@ pub(crate) fn read_c_str<'a>(ptr: *const c_char) -> Option<&'a CStr> {
 pub(crate) fn release<T>(ptr: *mut T) {
     if usable(ptr) {
         // SAFETY: the callers pass only pointers they made with Box::into_raw and have just
-        // removed from their registry of live objects, so each is released once.
+        // marked as released (removed from a registry of live objects, or their live tag
+        // cleared), so each is released once.
         drop(unsafe { Box::from_raw(ptr) });
     }
 }

@@ -103,15 +103,16 @@ pub extern "C" fn rockcut_sweep_run(
 ) -> rockcut_status {
     call("rockcut_sweep_run", || {
         let scene = scene_from_c(scene)?;
-        let spacings = in_slice(spacings_m, count, "spacings_m")?.to_vec();
-        check_out(results, "results")?;
-        check_out(optimum, "optimum")?;
+        // Checked before the host's array is read, so that a wrong count reads nothing.
         if !(1..=1000).contains(&count) {
             return Err(Failure::new(
                 rockcut_status::ROCKCUT_ERR_INVALID_ARGUMENT,
                 format!("invalid value for `count`: {count} (allowed: 1 to 1000 spacings)"),
             ));
         }
+        let spacings = in_slice(spacings_m, count, "spacings_m")?.to_vec();
+        check_out(results, "results")?;
+        check_out(optimum, "optimum")?;
         // Every case is checked before the block is built (which can take a while).
         crate::error::check_range("workers", workers as f64, 1.0, 256.0, "1 to 256")?;
         crate::sweep::sweep_cases(

@@ -442,6 +442,13 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
+/// The failure of an array argument `name` of `nvr` items that cannot be read.
+fn bad_array(function: &str, name: &str, nvr: usize) -> instance::Failure {
+    error(format!(
+        "{function}: {name} is NULL or misaligned, or nvr = {nvr} is more than any array holds"
+    ))
+}
+
 /// Reads `nvr` values of one base type into the caller's array.
 fn get_values<T: Copy>(
     c: fmi2Component,
@@ -454,7 +461,7 @@ fn get_values<T: Copy>(
 ) -> fmi2Status {
     with_component(c, function, allowed::GET, |component| {
         let refs =
-            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| error(format!("{function}: vr is NULL")))?;
+            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
         if kind == "String" {
             component.strings.clear();
         }
@@ -483,9 +490,9 @@ fn set_values<T: Copy>(
     let states = allowed::SET_PARAMETER | allowed::SET_INPUT;
     with_component(c, function, states, |component| {
         let refs =
-            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| error(format!("{function}: vr is NULL")))?;
-        let values = ffi_ptr::read_slice(value, nvr)
-            .ok_or_else(|| error(format!("{function}: value is NULL")))?;
+            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
+        let values =
+            ffi_ptr::read_slice(value, nvr).ok_or_else(|| bad_array(function, "value", nvr))?;
         for (&r, &v) in refs.iter().zip(values) {
             component
                 .instance
