@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{fb5e207f-93ac-78cc-192f-a1e5f9b71b33}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{0819a1dd-2e83-fddc-7372-89130efc2f97}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -45,7 +45,7 @@
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="design_penetration" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Penetration the cutter's flanks are sized for; inputs may reach twice it">
-      <Real unit="m" min="1e-5" start="0.004"/>
+      <Real unit="m" min="1e-5" max="1.0" start="0.004"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="tip_width" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Width of the cutter's flat tip">
@@ -157,7 +157,7 @@
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="translational_speed" valueReference="33" causality="parameter" variability="fixed" initial="exact" description="Translational speed of the disc in Eq. 5-6 (gives pass_duration)">
-      <Real unit="m/s" min="1e-6" max="100.0" start="0.254"/>
+      <Real unit="m/s" min="0.0001" max="100.0" start="0.254"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="pass_duration" valueReference="34" causality="output" variability="continuous" initial="exact" description="Master time one Eq. 5-6 pass of the disc takes at design_penetration (in to full depth and out)">

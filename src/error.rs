@@ -88,7 +88,8 @@ impl std::error::Error for Error {
     }
 }
 
-/// Checks that `value` is finite and inside `[lo, hi]` (bounds inclusive unless stated by `allowed`).
+/// Checks that `value` is finite and inside `[lo, hi]`, both bounds inclusive; `allowed` states
+/// the range for the message.
 pub fn check_range(field: &str, value: f64, lo: f64, hi: f64, allowed: &str) -> Result<()> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())

@@ -336,6 +336,8 @@ impl CuttingRig {
         depth_at: &dyn Fn(Real) -> Real,
     ) -> Result<u64> {
         check_range("interval_s", interval_s, 1e-12, 1e3, "1e-12 to 1000 s")?;
+        self.sim
+            .check_step_budget("interval_s", interval_s, interval_s)?;
         let t_end = self.clock_s + interval_s;
         let steps = self.drive(
             &|sim: &Simulation| sim.time_s() + 0.5 * sim.dt() < t_end,
@@ -389,6 +391,11 @@ impl CuttingRig {
         };
         let start = start.started_s;
         let duration = pass.duration_s();
+        self.sim.check_step_budget(
+            "the pass's duration (s): its speed, penetration and rate_scale",
+            duration,
+            duration,
+        )?;
         let stop_at = self.sim.step_count().saturating_add(max_steps);
         let in_pass = |sim: &Simulation| sim.time_s() - start < duration;
         self.drive(

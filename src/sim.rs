@@ -30,6 +30,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
+/// Most steps one call may run (at the paper's resolution about two weeks on this project's
+/// two cores); more is refused up front as an input error rather than run as a hang.
+pub(crate) const MAX_STEPS_PER_CALL: u64 = 1_000_000_000;
+
 /// Work items per parallel task; fixed so that reductions do not depend on the thread count.
 const CHUNK: usize = 1024;
 
@@ -84,7 +88,7 @@ impl SimConfig {
             ));
         }
         if let Some(dt) = self.timestep_s {
-            check_positive("timestep_s", dt)?;
+            check_range("timestep_s", dt, 1e-12, 1.0, "1e-12 to 1 s")?;
         }
         if !(1..=256).contains(&self.threads) {
             return Err(Error::invalid("threads", self.threads, "1 to 256"));
@@ -307,17 +311,7 @@ impl Simulation {
             check_positive(&format!("radius[{k}]"), *r)?;
         }
         for w in &walls {
-            for (field, v) in [
-                ("wall.a.x", w.a.x),
-                ("wall.a.y", w.a.y),
-                ("wall.b.x", w.b.x),
-                ("wall.b.y", w.b.y),
-            ] {
-                check_range(field, v, -1e6, 1e6, "finite coordinates (m)")?;
-            }
-            check_positive("wall.kn", w.kn)?;
-            check_positive("wall.ks", w.ks)?;
-            check_range("wall.friction", w.friction, 0.0, 10.0, "0 to 10")?;
+            w.validate()?;
         }
         let n = pos.len() as u32;
         for &(i, j) in bonds {
@@ -468,6 +462,9 @@ impl Simulation {
                 "one radius per particle",
             ));
         }
+        for (k, r) in radius.iter().enumerate() {
+            check_positive(&format!("radius[{k}]"), *r)?;
+        }
         let pos = std::mem::take(&mut self.particles.pos);
         let vel = std::mem::take(&mut self.particles.vel);
         let fixed = std::mem::take(&mut self.particles.fixed);
@@ -482,7 +479,14 @@ impl Simulation {
     }
 
     /// Removes the particles where `keep` is false; their contacts go with them.
-    pub fn retain_particles(&mut self, keep: &[bool]) {
+    pub fn retain_particles(&mut self, keep: &[bool]) -> Result<()> {
+        if keep.len() != self.particles.len() {
+            return Err(Error::invalid(
+                "keep",
+                keep.len(),
+                &format!("one flag per particle ({})", self.particles.len()),
+            ));
+        }
         let mut new_index = vec![u32::MAX; keep.len()];
         let mut next = 0u32;
         for (k, &kept) in keep.iter().enumerate() {
@@ -542,6 +546,7 @@ impl Simulation {
             })
             .collect();
         self.force_rebuild();
+        Ok(())
     }
 
     /// Overlap of particles i and j from their positions and radii (m); negative is a gap.
@@ -591,9 +596,7 @@ impl Simulation {
 
     /// Adds a wall; it takes part from the next step.
     pub fn add_wall(&mut self, wall: Wall) -> Result<usize> {
-        check_positive("wall.kn", wall.kn)?;
-        check_positive("wall.ks", wall.ks)?;
-        check_range("wall.friction", wall.friction, 0.0, 10.0, "0 to 10")?;
+        wall.validate()?;
         self.wall_reference.push(wall.a);
         self.walls.push(wall);
         self.force_rebuild();
@@ -632,8 +635,36 @@ impl Simulation {
         count
     }
 
+    /// Refuses a run of `duration_s` that needs more than [`MAX_STEPS_PER_CALL`] steps, as a
+    /// bad `value` of `field` (the setting that makes it that long): no call runs for weeks.
+    pub fn check_step_budget(
+        &self,
+        field: &str,
+        value: impl std::fmt::Display,
+        duration_s: Real,
+    ) -> Result<()> {
+        let limit = MAX_STEPS_PER_CALL as Real * self.dt;
+        if duration_s.is_finite() && duration_s <= limit {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                field,
+                value,
+                &format!(
+                    "a value for which the run takes at most {MAX_STEPS_PER_CALL} steps of \
+                     {:.4e} s, i.e. {limit:.4e} s; this one takes {duration_s:.4e} s",
+                    self.dt
+                ),
+            ))
+        }
+    }
+
     /// Advances by whole steps until the clock reaches `t_end` to within half a step.
     pub fn advance_to(&mut self, t_end: Real) -> Result<u64> {
+        if t_end.is_nan() {
+            return Err(Error::invalid("t_end", t_end, "a time (s)"));
+        }
+        self.check_step_budget("t_end", t_end, t_end - self.time_s)?;
         let mut n = 0;
         while self.time_s + 0.5 * self.dt < t_end {
             self.step()?;
@@ -644,7 +675,8 @@ impl Simulation {
 
     /// Advances by `duration` seconds (rounded to whole steps).
     pub fn advance(&mut self, duration: Real) -> Result<u64> {
-        check_range("duration", duration, 0.0, 1e9, "≥ 0 s")?;
+        check_range("duration", duration, 0.0, Real::MAX, "≥ 0 s")?;
+        self.check_step_budget("duration", duration, duration)?;
         self.advance_to(self.time_s + duration)
     }
 
@@ -655,6 +687,16 @@ impl Simulation {
                 step: self.step,
                 time_s: self.time_s,
                 cause: format!("an earlier step already diverged: {cause}"),
+            });
+        }
+        if self.time_s + self.dt == self.time_s {
+            return Err(Error::Diverged {
+                step: self.step,
+                time_s: self.time_s,
+                cause: format!(
+                    "the clock no longer advances by the step of {:e} s",
+                    self.dt
+                ),
             });
         }
         if 2.0 * self.max_particle_drift >= self.skin
@@ -1076,6 +1118,25 @@ impl Simulation {
         if !lengths_ok || !indices_ok {
             return Err(bad("inconsistent array lengths or indices"));
         }
+        // What no state this library wrote can hold, and what would stop or stall the clock.
+        let p = &sim.particles;
+        let positive = |v: &[Real]| v.iter().all(|x| x.is_normal() && *x > 0.0);
+        let finite = |v: Real| v.is_finite();
+        if !(sim.dt.is_normal() && sim.dt > 0.0 && finite(sim.time_s) && sim.time_s >= 0.0) {
+            return Err(bad("time step not positive, or clock not a finite time"));
+        }
+        if !(finite(sim.skin) && sim.skin >= 0.0) {
+            return Err(bad("negative or non-finite Verlet skin"));
+        }
+        if !(positive(&p.radius) && positive(&p.mass) && positive(&p.inertia)) {
+            return Err(bad("a radius, mass or inertia not positive"));
+        }
+        sim.material
+            .validate()
+            .map_err(|e| bad(&format!("material: {e}")))?;
+        for w in &sim.walls {
+            w.validate().map_err(|e| bad(&e.to_string()))?;
+        }
         // The wall forces take each particle's contacts as one run.
         if !sim.wall_contacts.is_sorted_by_key(|c| (c.particle, c.wall)) {
             return Err(bad("wall contacts out of order"));
@@ -1143,5 +1204,83 @@ fn sign(x: Real) -> Real {
         -1.0
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two bonded disks of basalt, at rest.
+    fn pair() -> Simulation {
+        let material = Material::load("idaho-basalt").unwrap();
+        let r = 0.4e-3;
+        let pos = vec![Vec2::zeros(), Vec2::new(2.0 * r, 0.0)];
+        let config = SimConfig::default();
+        Simulation::new(&material, pos, vec![r, r], &[(0, 1)], vec![], config).unwrap()
+    }
+
+    #[test]
+    fn a_saved_state_that_would_stall_the_clock_is_refused() {
+        let good = pair();
+        assert!(Simulation::from_bytes(&good.to_bytes(), 1).is_ok());
+        type Spoil = fn(&mut Simulation);
+        let corrupt: [(&str, Spoil); 5] = [
+            ("time step", |s| s.dt = 0.0),
+            ("clock", |s| s.time_s = Real::NAN),
+            ("skin", |s| s.skin = -1.0),
+            ("mass", |s| s.particles.mass[1] = 0.0),
+            ("wall.kn", |s| {
+                s.walls
+                    .push(Wall::new("w", Vec2::zeros(), Vec2::x(), 0.0, 1.0, 0.0))
+            }),
+        ];
+        for (what, spoil) in corrupt {
+            let mut sim = pair();
+            spoil(&mut sim);
+            sim.wall_reference = sim.walls.iter().map(|w| w.a).collect();
+            match Simulation::from_bytes(&sim.to_bytes(), 1) {
+                Err(Error::Parse { what: kind, detail }) => {
+                    assert_eq!(kind, "simulation state", "{what}: {detail}");
+                    assert!(detail.contains(what), "{what}: {detail}");
+                }
+                Err(other) => panic!("{what}: expected a parse error, got {other}"),
+                Ok(_) => panic!("{what}: accepted"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_below_the_clock_s_rounding_is_an_error_not_a_hang() {
+        let mut sim = pair();
+        sim.time_s = 1.0;
+        sim.dt = 1e-20;
+        let e = sim.step().unwrap_err().to_string();
+        assert!(e.contains("no longer advances"), "{e}");
+        assert_eq!(sim.step_count(), 0);
+    }
+
+    #[test]
+    fn a_run_of_more_than_a_billion_steps_is_refused_before_it_starts() {
+        let mut sim = pair();
+        let longest = MAX_STEPS_PER_CALL as Real * sim.dt();
+        let e = sim.advance(2.0 * longest).unwrap_err().to_string();
+        assert!(
+            e.contains("`duration`") && e.contains("1000000000 steps"),
+            "{e}"
+        );
+        let e = sim.advance_to(Real::INFINITY).unwrap_err().to_string();
+        assert!(e.contains("`t_end`"), "{e}");
+        assert_eq!(sim.step_count(), 0);
+        assert_eq!(sim.advance(10.0 * sim.dt()).unwrap(), 10);
+    }
+
+    #[test]
+    fn retain_particles_wants_one_flag_per_particle() {
+        let mut sim = pair();
+        let e = sim.retain_particles(&[true]).unwrap_err().to_string();
+        assert!(e.contains("`keep`"), "{e}");
+        sim.retain_particles(&[true, false]).unwrap();
+        assert_eq!(sim.particles.len(), 1);
     }
 }

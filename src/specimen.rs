@@ -189,13 +189,13 @@ impl Specimen {
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
         grow_to_porosity(&mut sim, &radii, START_SCALE)?;
-        eliminate_floaters(&mut sim, MIN_CONTACTS);
+        eliminate_floaters(&mut sim, MIN_CONTACTS)?;
 
         if let Shape::Disk { .. } = params.shape {
             // The rim's contacts do not become bonds: particles held only by it are floaters.
             sim.remove_walls();
             sim.refresh_contacts();
-            eliminate_floaters(&mut sim, MIN_CONTACTS);
+            eliminate_floaters(&mut sim, MIN_CONTACTS)?;
         }
         sim.bond_contacts();
         let bonds: Vec<(u32, u32)> = sim
@@ -554,7 +554,7 @@ fn quench(sim: &mut Simulation) -> Result<()> {
 
 /// Removes particles with fewer than `min_contacts` contacts until none is left. The packing
 /// is jammed at the target porosity, so few go.
-fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) {
+fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) -> Result<()> {
     // Every round removes at least one particle, so this ends.
     loop {
         let keep: Vec<bool> = sim
@@ -563,9 +563,9 @@ fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) {
             .map(|&c| c >= min_contacts)
             .collect();
         if keep.iter().all(|&k| k) {
-            return;
+            return Ok(());
         }
-        sim.retain_particles(&keep);
+        sim.retain_particles(&keep)?;
         sim.refresh_contacts();
     }
 }

@@ -2,6 +2,7 @@
 //! Platens, box sides and the indenter's faces are all walls.
 
 use crate::contact::{ContactLaw, ContactOutcome, PairKinematics, PreparedLaw};
+use crate::error::{Result, check_positive, check_range};
 use crate::math::{Real, Vec2, perp};
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +62,21 @@ impl Wall {
             convex_body: Some(id),
             ..self
         }
+    }
+
+    /// Checks the wall's ends, stiffnesses and friction (as given to a simulation).
+    pub fn validate(&self) -> Result<()> {
+        for (field, v) in [
+            ("wall.a.x", self.a.x),
+            ("wall.a.y", self.a.y),
+            ("wall.b.x", self.b.x),
+            ("wall.b.y", self.b.y),
+        ] {
+            check_range(field, v, -1e6, 1e6, "finite coordinates within ±1e6 m")?;
+        }
+        check_positive("wall.kn", self.kn)?;
+        check_positive("wall.ks", self.ks)?;
+        check_range("wall.friction", self.friction, 0.0, 10.0, "0 to 10")
     }
 
     /// The unbonded linear + slip law of a particle against this wall.

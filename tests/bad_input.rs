@@ -151,7 +151,7 @@ fn bad_material_values_are_rejected() {
 fn bad_settings_are_rejected() {
     let m = basalt();
     let origin = Vec2::zeros();
-    let cases: [(&str, SimConfig); 6] = [
+    let cases: [(&str, SimConfig); 7] = [
         (
             "damping",
             SimConfig {
@@ -191,6 +191,14 @@ fn bad_settings_are_rejected() {
             "timestep_s",
             SimConfig {
                 timestep_s: Some(f64::NAN),
+                ..SimConfig::default()
+            },
+        ),
+        (
+            "timestep_s",
+            SimConfig {
+                // Positive, but ten orders of magnitude below any disk's critical step.
+                timestep_s: Some(1e-300),
                 ..SimConfig::default()
             },
         ),
@@ -327,6 +335,34 @@ fn bad_ucs_parameters_are_rejected_before_running() {
         ..UcsParams::default()
     };
     assert_invalid(run_ucs(&m, &specimen, &bad_damping, &mut |_| {}), "damping");
+    // Settings that are each in range but would run for weeks, or hold the load near zero.
+    let crawling = UcsParams {
+        platen_speed_m_per_s: 1e-6,
+        max_axial_strain: 0.5,
+        ..UcsParams::default()
+    };
+    assert_invalid(
+        run_ucs(&m, &specimen, &crawling, &mut |_| {}),
+        "platen_speed_m_per_s",
+    );
+    let endless_ramp = UcsParams {
+        ramp_steps: 100_000_000,
+        ..UcsParams::default()
+    };
+    assert_invalid(
+        run_ucs(&m, &specimen, &endless_ramp, &mut |_| {}),
+        "ramp_steps",
+    );
+    for record_every_steps in [0, 100_000_000] {
+        let rare_records = UcsParams {
+            record_every_steps,
+            ..UcsParams::default()
+        };
+        assert_invalid(
+            run_ucs(&m, &specimen, &rare_records, &mut |_| {}),
+            "record_every_steps",
+        );
+    }
     let disk = Specimen::generate(
         &m,
         &GenerationParams::new(Shape::Disk { diameter_m: 0.004 }, 1),

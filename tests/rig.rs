@@ -155,6 +155,12 @@ fn the_rig_refuses_what_it_cannot_do() {
         let e = message(r.advance(bad, 0.0).unwrap_err());
         assert!(e.contains("interval_s"), "{bad}: {e}");
     }
+    // In range, but more than 10⁹ steps: refused before a step runs (an FMU's doStep cannot
+    // be cancelled).
+    let steps = r.outputs().steps;
+    let e = message(r.advance(999.0, 0.0).unwrap_err());
+    assert!(e.contains("interval_s") && e.contains("steps"), "{e}");
+    assert_eq!(r.outputs().steps, steps);
     let e = message(r.advance(1e-4, 0.009).unwrap_err());
     assert!(
         e.contains("penetration_m"),

@@ -265,7 +265,7 @@ pub extern "C" fn rockcut_sim_pass_depth(
 ) -> rockcut_status {
     call("rockcut_sim_pass_depth", || {
         let profile = handle(sim)?.rig.pass_profile();
-        crate::error::check_range("time_s", time_s, -1e9, 1e9, "a finite time (s)")?;
+        crate::error::check_range("time_s", time_s, -1e9, 1e9, "-1e9 to 1e9 s")?;
         write_out(depth_m, profile.depth_at(time_s), "depth_m")
     })
 }

@@ -147,6 +147,27 @@ impl Snapshot {
         if snapshot.values.len() != VARIABLES.len() {
             return Err(error("FMU state of another variable table"));
         }
+        // What no state this FMU wrote can hold: each value of its variable's type and range,
+        // and a rig exactly when the state has one to step.
+        for (v, value) in VARIABLES.iter().zip(&snapshot.values) {
+            if kind_name(value) != kind_name(&start_value(v)) {
+                return Err(error(format!(
+                    "FMU state: `{}` is not a {}",
+                    v.name,
+                    kind_name(value)
+                )));
+            }
+            if v.causality != Causality::Output {
+                check_range(v, value).map_err(|f| error(format!("FMU state: {}", f.message)))?;
+            }
+        }
+        let needs_rig = matches!(snapshot.state, StepComplete | StepFailed);
+        if needs_rig && snapshot.rig.is_none() {
+            return Err(error(format!(
+                "FMU state: state {:?} without its cutting rig",
+                snapshot.state
+            )));
+        }
         Ok(snapshot)
     }
 }
@@ -260,23 +281,16 @@ impl Instance {
         }
         // Micro properties set (non-zero) replace the named material's: the scene then carries
         // the material inline.
-        let overrides: Vec<(&str, f64)> = MICRO_PROPERTIES
+        let overrides: Vec<_> = MICRO_PROPERTIES
             .iter()
-            .map(|&(vr, field)| (field, self.real(vr)))
+            .map(|&(vr, _, field)| (field, self.real(vr)))
             .filter(|&(_, x)| x != 0.0)
             .collect();
         if !overrides.is_empty()
             && let Ok(mut m) = scene.material_unscaled()
         {
             for (field, x) in overrides {
-                match field {
-                    "contact_modulus_pa" => m.contact_modulus_pa = x,
-                    "stiffness_ratio" => m.stiffness_ratio = x,
-                    "bond_normal_strength_n_per_m" => m.bond_normal_strength_n_per_m = x,
-                    "bond_shear_strength_n_per_m" => m.bond_shear_strength_n_per_m = x,
-                    "friction" => m.friction = x,
-                    _ => m.density_kg_per_m3 = x,
-                }
+                *field(&mut m) = x;
             }
             scene.material = MaterialChoice::Inline(Box::new(m));
         }
@@ -386,10 +400,11 @@ impl Instance {
             self.real(vr::PENETRATION),
             self.real(vr::RATE_SCALE),
         );
-        let rig = self
-            .rig
-            .as_mut()
-            .expect("a rig exists after initialisation");
+        let Some(rig) = self.rig.as_mut() else {
+            return Err(error(
+                "fmi2DoStep: no cutting rig (initialisation did not build one)",
+            ));
+        };
         let stepped = rig
             .set_lateral_position(x)
             .and_then(|()| rig.advance(h / rate, p));
@@ -562,6 +577,49 @@ mod tests {
             "the rest stays"
         );
         assert!(instance.set(vr::FRICTION, Value::Real(-1.0)).is_err());
+    }
+
+    #[test]
+    fn each_micro_property_parameter_sets_its_own_field() {
+        let mut instance = Instance::new("t".into(), None);
+        let values = [20e9, 2.5, 21e3, 42e3, 0.3, 2700.0];
+        for ((vr, _, _), x) in MICRO_PROPERTIES.iter().zip(values) {
+            instance.set(*vr, Value::Real(x)).unwrap();
+        }
+        let MaterialChoice::Inline(m) = instance.scene().material else {
+            panic!("expected the material inline");
+        };
+        let set = [
+            m.contact_modulus_pa,
+            m.stiffness_ratio,
+            m.bond_normal_strength_n_per_m,
+            m.bond_shear_strength_n_per_m,
+            m.friction,
+            m.density_kg_per_m3,
+        ];
+        assert_eq!(set, values);
+    }
+
+    #[test]
+    fn a_state_no_instance_could_save_is_refused() {
+        let good = Instance::new("t".into(), None).snapshot();
+        assert!(Snapshot::from_bytes(&good.to_bytes()).is_ok());
+        let mut wrong_kind = Instance::new("t".into(), None).snapshot();
+        wrong_kind.values[vr::FRICTION as usize] = Value::Integer(1);
+        let mut out_of_range = Instance::new("t".into(), None).snapshot();
+        out_of_range.values[vr::FRICTION as usize] = Value::Real(-1.0);
+        let mut no_rig = Instance::new("t".into(), None).snapshot();
+        no_rig.state = StepComplete;
+        for (what, snapshot) in [
+            ("is not a Integer", wrong_kind),
+            ("`friction` = -1", out_of_range),
+            ("without its cutting rig", no_rig),
+        ] {
+            let Err(failure) = Snapshot::from_bytes(&snapshot.to_bytes()) else {
+                panic!("{what}: accepted");
+            };
+            assert!(failure.message.contains(what), "{}", failure.message);
+        }
     }
 
     #[test]

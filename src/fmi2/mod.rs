@@ -460,8 +460,7 @@ fn get_values<T: Copy>(
     convert: impl Fn(&Value, &mut Vec<CString>) -> T,
 ) -> fmi2Status {
     with_component(c, function, allowed::GET, |component| {
-        let refs =
-            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
+        let refs = ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
         if kind == "String" {
             component.strings.clear();
         }
@@ -489,8 +488,7 @@ fn set_values<T: Copy>(
 ) -> fmi2Status {
     let states = allowed::SET_PARAMETER | allowed::SET_INPUT;
     with_component(c, function, states, |component| {
-        let refs =
-            ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
+        let refs = ffi_ptr::read_slice(vr, nvr).ok_or_else(|| bad_array(function, "vr", nvr))?;
         let values =
             ffi_ptr::read_slice(value, nvr).ok_or_else(|| bad_array(function, "value", nvr))?;
         for (&r, &v) in refs.iter().zip(values) {

@@ -64,6 +64,7 @@ const fn real(
     }
 }
 
+use crate::material::Material;
 use Causality::{Input, Output, Parameter};
 
 const NONE: (Option<f64>, Option<f64>) = (None, None);
@@ -109,16 +110,33 @@ pub mod vr {
     pub const EDGE_RADIUS: u32 = 35;
 }
 
-/// The micro-property parameters: (value reference, name in `Material`). 0 keeps the named
-/// material's value.
-pub const MICRO_PROPERTIES: [(u32, &str); 6] = [
-    (vr::CONTACT_MODULUS, "contact_modulus_pa"),
-    (vr::STIFFNESS_RATIO, "stiffness_ratio"),
-    (vr::BOND_NORMAL_STRENGTH, "bond_normal_strength_n_per_m"),
-    (vr::BOND_SHEAR_STRENGTH, "bond_shear_strength_n_per_m"),
-    (vr::FRICTION, "friction"),
-    (vr::DENSITY, "density_kg_per_m3"),
+/// The micro-property parameters: (value reference, name in `Material`, that field). 0 keeps
+/// the named material's value.
+pub const MICRO_PROPERTIES: [(u32, &str, MaterialField); 6] = [
+    (vr::CONTACT_MODULUS, "contact_modulus_pa", |m| {
+        &mut m.contact_modulus_pa
+    }),
+    (vr::STIFFNESS_RATIO, "stiffness_ratio", |m| {
+        &mut m.stiffness_ratio
+    }),
+    (
+        vr::BOND_NORMAL_STRENGTH,
+        "bond_normal_strength_n_per_m",
+        |m| &mut m.bond_normal_strength_n_per_m,
+    ),
+    (
+        vr::BOND_SHEAR_STRENGTH,
+        "bond_shear_strength_n_per_m",
+        |m| &mut m.bond_shear_strength_n_per_m,
+    ),
+    (vr::FRICTION, "friction", |m| &mut m.friction),
+    (vr::DENSITY, "density_kg_per_m3", |m| {
+        &mut m.density_kg_per_m3
+    }),
 ];
+
+/// The field of a material that a micro-property variable sets.
+pub type MaterialField = fn(&mut Material) -> &mut f64;
 
 /// Every variable of the FMU, in value-reference order. Defaults are `Scene::default()`'s
 /// (a test checks it), except the loading-rate scale, which here maps master time to DEM time.
@@ -170,7 +188,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.004,
         "m",
-        (Some(1e-5), None),
+        (Some(1e-5), Some(1.0)),
         "Penetration the cutter's flanks are sized for; inputs may reach twice it",
     ),
     real(
@@ -400,7 +418,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.254,
         "m/s",
-        (Some(1e-6), Some(100.0)),
+        (Some(1e-4), Some(100.0)),
         "Translational speed of the disc in Eq. 5-6 (gives pass_duration)",
     ),
     real(
@@ -623,7 +641,7 @@ mod tests {
             assert_eq!(variable(vr).unwrap().name, name);
         }
         assert_eq!(variable(vr::DENSITY).unwrap().name, "density");
-        for (vr, field) in MICRO_PROPERTIES {
+        for (vr, field, _) in MICRO_PROPERTIES {
             assert!(field.starts_with(variable(vr).unwrap().name), "{field}");
         }
         assert_eq!(variable(vr::PASS_DURATION).unwrap().name, "pass_duration");

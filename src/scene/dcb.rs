@@ -18,7 +18,7 @@
 //! as crack.
 
 use super::toughness::{Toughness, count_modes, fracture_toughness};
-use super::{RunSummary, walls_added};
+use super::{RunSummary, check_steps, walls_added};
 use crate::contact::BondBreak;
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
@@ -147,9 +147,8 @@ impl DcbParams {
             10.0,
             "1e-6 to 10 m/s",
         )?;
-        if self.record_every_steps == 0 {
-            return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
-        }
+        check_steps("record_every_steps", self.record_every_steps, 1)?;
+        check_steps("ramp_steps", self.ramp_steps, 0)?;
         self.sim.validate()
     }
 }
@@ -240,6 +239,9 @@ pub fn run_dcb(
     let mut energy = Vec::new();
     let (mut peak, mut peak_index, mut opening, mut opening_steps) = (0.0, 0, 0.0, 0_u64);
     let speed = params.opening_speed_m_per_s;
+    // The longest this can run: the ramp, then full speed until the opening limit.
+    let to_limit_s = params.max_opening_m / (2.0 * speed) + params.ramp_steps as Real * sim.dt();
+    sim.check_step_budget("opening_speed_m_per_s", speed, to_limit_s)?;
     let loading_work = |sim: &Simulation| sim.walls[top].work + sim.walls[bottom].work;
     loop {
         let (opening_before, work_before) = (opening, loading_work(&sim));
@@ -447,7 +449,8 @@ impl EndServo {
     /// Brings the compression on and returns once the force has stayed within 1 % of its
     /// target for a whole record. Fails if that takes more than twenty times as long as the
     /// end wall needs at top speed for the elastic shortening `shortening_m`, plus 50 records,
-    /// or more than `MAX_PRELOAD_STEPS` in all.
+    /// or more than `MAX_PRELOAD_STEPS` in all (tested after each record, so up to one record
+    /// more may run).
     fn bring_on(
         &self,
         sim: &mut Simulation,

@@ -3,8 +3,8 @@
 //! the penetration and unloading with the disc kinematics. Measures normal force, work, broken
 //! bonds, the chips and the specific energy.
 
-use super::RunSummary;
 use super::cutter::{Pass, Profile, Section};
+use super::{RunSummary, check_steps};
 use crate::chips::Debris;
 use crate::chips::MainChipRule;
 use crate::error::{Error, Result, check_range};
@@ -171,9 +171,7 @@ impl LcmParams {
                 "0 to 1000",
             ));
         }
-        if self.record_every_steps == 0 {
-            return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
-        }
+        check_steps("record_every_steps", self.record_every_steps, 1)?;
         if let Some(d) = self.freeze_beyond_m {
             // A tip width beyond the cutter's reach: no held grain can touch it.
             let near = half + self.tip_width_m;

@@ -132,6 +132,23 @@ impl Loader {
     }
 }
 
+/// Most steps of a record or a ramp: more would hold a run at a near-zero speed, or between
+/// two looks at its stop test, for hours.
+const MAX_STEPS_OF_A_SETTING: u64 = 10_000_000;
+
+/// Checks a count of steps of a scene's settings: `lo` to [`MAX_STEPS_OF_A_SETTING`].
+pub(crate) fn check_steps(field: &str, steps: u64, lo: u64) -> Result<()> {
+    if (lo..=MAX_STEPS_OF_A_SETTING).contains(&steps) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            steps,
+            &format!("{lo} to {MAX_STEPS_OF_A_SETTING} steps"),
+        ))
+    }
+}
+
 /// One record of a loading run: the load averaged over the record's steps.
 pub(crate) struct Record {
     pub force_n_per_m: Real,
@@ -159,6 +176,14 @@ pub(crate) fn load_to_failure(
     max_approach_m: Real,
     on_record: &mut dyn FnMut(&Simulation, &Record),
 ) -> Result<LoadHistory> {
+    // The longest this can run: the ramp, then full speed until the approach limit.
+    let to_limit_s =
+        max_approach_m / (2.0 * params.platen_speed_m_per_s) + params.ramp_steps as Real * sim.dt();
+    sim.check_step_budget(
+        "platen_speed_m_per_s",
+        params.platen_speed_m_per_s,
+        to_limit_s,
+    )?;
     let gap0 = loader.gap(sim);
     let mut history = LoadHistory {
         energy: Vec::new(),

@@ -3,7 +3,7 @@
 //! the energy-balance fracture toughness.
 
 use super::toughness::{Toughness, fracture_toughness};
-use super::{RunSummary, add_platens, load_to_failure, slope, walls_added};
+use super::{RunSummary, add_platens, check_steps, load_to_failure, slope, walls_added};
 use crate::error::{Error, Result, check_range};
 use crate::material::Material;
 use crate::math::{DEPTH_M, Real};
@@ -64,9 +64,8 @@ impl UcsParams {
             0.5,
             "1e-4 to 0.5",
         )?;
-        if self.record_every_steps == 0 {
-            return Err(Error::invalid("record_every_steps", 0, "≥ 1"));
-        }
+        check_steps("record_every_steps", self.record_every_steps, 1)?;
+        check_steps("ramp_steps", self.ramp_steps, 0)?;
         self.sim.validate()
     }
 }
