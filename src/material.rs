@@ -106,6 +106,16 @@ impl Material {
         toml::to_string(self).expect("a Material always serializes")
     }
 
+    /// The same rock at grain-size factor `f`: radii × f and bond strengths (N per m depth) × f,
+    /// so that σc and σt stay (the resolution knob; `f` is checked by the caller).
+    pub fn at_grain_scale(mut self, f: Real) -> Material {
+        self.radius_min_m *= f;
+        self.radius_max_m *= f;
+        self.bond_normal_strength_n_per_m *= f;
+        self.bond_shear_strength_n_per_m *= f;
+        self
+    }
+
     /// Rejects values that would make the model meaningless or unstable.
     pub fn validate(&self) -> Result<()> {
         check_range(

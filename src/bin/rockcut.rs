@@ -1,4 +1,6 @@
-//! The `rockcut` command line: calibrate and check synthetic rocks, generate specimens.
+//! The `rockcut` command line: cut a block with two disc-cutter passes (`cut`), sweep the
+//! spacing for the s/p of minimum specific energy (`sweep`, the main job), re-count a finished
+//! cut's chips (`chips`); calibrate and check synthetic rocks, generate specimens.
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -154,7 +156,7 @@ impl LcmArgs {
 
     /// The material at the chosen grain size.
     fn material(&self) -> Result<Material, Error> {
-        let mut m = Material::load(&self.material)?;
+        let m = Material::load(&self.material)?;
         if !(self.grain_scale.is_finite() && (0.2..=10.0).contains(&self.grain_scale)) {
             return Err(Error::invalid(
                 "--grain-scale",
@@ -162,11 +164,7 @@ impl LcmArgs {
                 "0.2 to 10",
             ));
         }
-        m.radius_min_m *= self.grain_scale;
-        m.radius_max_m *= self.grain_scale;
-        m.bond_normal_strength_n_per_m *= self.grain_scale;
-        m.bond_shear_strength_n_per_m *= self.grain_scale;
-        Ok(m)
+        Ok(m.at_grain_scale(self.grain_scale))
     }
 
     fn params(&self, spacing_m: f64) -> LcmParams {

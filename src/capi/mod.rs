@@ -186,7 +186,10 @@ pub(crate) fn in_str(ptr: *const c_char, name: &str) -> Result<Option<String>, F
 /// valid until the next failing call in this thread; copy it to keep it.
 #[unsafe(no_mangle)]
 pub extern "C" fn rockcut_last_error() -> *const c_char {
-    LAST_ERROR.with(|e| e.borrow().as_ptr())
+    // `try_with`: called from a thread-local destructor after ours is gone, it answers "".
+    LAST_ERROR
+        .try_with(|e| e.borrow().as_ptr())
+        .unwrap_or(c"".as_ptr())
 }
 
 /// Writes the library's version. Compare `major` with `ROCKCUT_VERSION_MAJOR` from the header

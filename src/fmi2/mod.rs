@@ -324,8 +324,9 @@ pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         Ok(())
     });
     if status == fmi2OK && registry(&LIVE_COMPONENTS).remove(&(c as usize)) {
-        // Drops the rig and joins its thread pool before the importer may unload us.
-        ffi_ptr::release(c as *mut Component);
+        // Drops the rig and joins its thread pool before the importer may unload us; a panic
+        // there (a worker that panicked) stays on this side of the boundary.
+        let _ = catch_unwind(AssertUnwindSafe(|| ffi_ptr::release(c as *mut Component)));
     }
 }
 

@@ -113,13 +113,9 @@ impl Scene {
 
     /// The material at the scene's grain size.
     pub fn material(&self) -> Result<Material> {
-        let mut m = self.material_unscaled()?;
+        let m = self.material_unscaled()?;
         check_range("grain_scale", self.grain_scale, 0.2, 10.0, "0.2 to 10")?;
-        m.radius_min_m *= self.grain_scale;
-        m.radius_max_m *= self.grain_scale;
-        m.bond_normal_strength_n_per_m *= self.grain_scale;
-        m.bond_shear_strength_n_per_m *= self.grain_scale;
-        Ok(m)
+        Ok(m.at_grain_scale(self.grain_scale))
     }
 
     /// The block: the saved specimen if one is named (it must be a block of the scene's size),

@@ -104,14 +104,7 @@ impl LcmParams {
 
     /// Checks the scene against the block before anything runs.
     pub fn validate(&self, block_width_m: Real, block_height_m: Real) -> Result<()> {
-        self.pass().validate()?;
-        if !(self.penetration_m.is_finite() && self.penetration_m > 0.0) {
-            return Err(Error::invalid(
-                "penetration_m",
-                self.penetration_m,
-                "a depth > 0 m",
-            ));
-        }
+        self.pass().validate()?; // the penetration (10 µm to 1 m), rate and profile
         if self.penetration_m > 0.5 * block_height_m {
             return Err(Error::invalid(
                 "penetration_m",
