@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{0819a1dd-2e83-fddc-7372-89130efc2f97}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{472cbf04-4b5d-3078-d091-a12fbc4e8955}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -132,8 +132,8 @@
       <Real unit="Pa" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="stiffness_ratio" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Micro property kn/ks; 0: the named material's">
-      <Real unit="1" min="0.0" start="0.0"/>
+    <ScalarVariable name="stiffness_ratio" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Micro property kn/ks (0.1 to 100); 0: the named material's">
+      <Real unit="1" min="0.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="bond_normal_strength" valueReference="28" causality="parameter" variability="fixed" initial="exact" description="Micro property Tn at grain scale 1 (scaled with the grains); 0: the named material's">
@@ -144,12 +144,12 @@
       <Real unit="N/m" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="friction" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="Micro property: particle friction coefficient; 0: the named material's">
-      <Real unit="1" min="0.0" start="0.0"/>
+    <ScalarVariable name="friction" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="Micro property: particle friction coefficient (up to 10); 0: the named material's">
+      <Real unit="1" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="density" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Particle density; 0: the named material's">
-      <Real unit="kg/m3" min="0.0" start="0.0"/>
+    <ScalarVariable name="density" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Particle density (1 to 1e5); 0: the named material's">
+      <Real unit="kg/m3" min="0.0" max="100000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="cutter_radius" valueReference="32" causality="parameter" variability="fixed" initial="exact" description="Disc radius Rc of the paper's Eq. 5-6 profile (gives pass_duration; the master sends the penetration)">

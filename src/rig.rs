@@ -361,6 +361,7 @@ impl CuttingRig {
         on_point: &mut dyn FnMut(&ForcePoint),
     ) -> Result<u64> {
         pass.validate()?;
+        self.check_pass_budget(pass, pass.duration_s())?; // before the cutter is placed
         self.set_lateral_position(x_m)?;
         // A cutter already at `x_m` runs the whole profile again, from now.
         if let Some(record) = self.passes.last_mut() {
@@ -391,11 +392,10 @@ impl CuttingRig {
         };
         let start = start.started_s;
         let duration = pass.duration_s();
-        self.sim.check_step_budget(
-            "the pass's duration (s): its speed, penetration and rate_scale",
-            duration,
-            duration,
-        )?;
+        // What this call runs: the rest of the pass, or `max_steps` of it.
+        let this_call_s =
+            (duration - (self.sim.time_s() - start)).min(max_steps as Real * self.sim.dt());
+        self.check_pass_budget(pass, this_call_s)?;
         let stop_at = self.sim.step_count().saturating_add(max_steps);
         let in_pass = |sim: &Simulation| sim.time_s() - start < duration;
         self.drive(
@@ -410,6 +410,15 @@ impl CuttingRig {
             self.update_debris();
         }
         Ok(done)
+    }
+
+    /// Refuses a call that would run `this_call_s` of `pass` in more than the step budget.
+    fn check_pass_budget(&self, pass: &Pass, this_call_s: Real) -> Result<()> {
+        self.sim.check_step_budget(
+            "the pass's duration (s): its speed, penetration and rate_scale",
+            pass.duration_s(),
+            this_call_s,
+        )
     }
 
     /// Whether the cutter is in place with its pass not yet closed.
@@ -488,6 +497,11 @@ impl CuttingRig {
     /// Work of all cutters so far (J per m depth).
     pub fn work_j(&self) -> Real {
         self.passes().iter().map(|p| p.work_j_per_m).sum()
+    }
+
+    /// The longest interval one call may advance at the current time step (s).
+    pub fn longest_interval_s(&self) -> Real {
+        crate::sim::MAX_STEPS_PER_CALL as Real * self.sim.dt()
     }
 
     pub fn simulation(&self) -> &Simulation {

@@ -197,7 +197,7 @@ fn bad_settings_are_rejected() {
         (
             "timestep_s",
             SimConfig {
-                // Positive, but ten orders of magnitude below any disk's critical step.
+                // Positive, but some 290 orders of magnitude below any disk's critical step.
                 timestep_s: Some(1e-300),
                 ..SimConfig::default()
             },

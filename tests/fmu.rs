@@ -434,4 +434,21 @@ fn the_rust_fmi_crate_imports_the_packaged_fmu_and_runs_steps() {
     assert!(out[0] > 0.0, "the cutter did work: {}", out[0]);
     // A step past the stop time is refused.
     assert!(instance.do_step(t, 1.0, true).is_err());
+
+    // With no stop time, a step of more than 10⁹ DEM steps is refused before it runs: 20,000 s
+    // of master time is 800 s of DEM time at the default rate scale 25 (inside the rig's 1000 s
+    // interval range), about 2e9 steps of this block's 4e-7 s.
+    let mut open_ended = import.instantiate_cs("rust-fmi", false, false).unwrap();
+    Common::set_real(
+        &mut open_ended,
+        &[grain, width, height, lateral],
+        &[5.0, 0.04, 0.02, 0.014],
+    )
+    .unwrap();
+    FmiInstance::enter_initialization_mode(&mut open_ended, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut open_ended).unwrap();
+    assert!(open_ended.do_step(0.0, 20_000.0, true).is_err());
+    let mut steps_run = [0.0];
+    Common::get_real(&mut open_ended, &[vr("dem_time")], &mut steps_run).unwrap();
+    assert_eq!(steps_run[0], 0.0, "the refused step ran nothing");
 }

@@ -293,3 +293,31 @@ fn a_rounded_cutter_is_one_body_whose_flat_follows_the_commanded_depth() {
             .all(|w| w.convex_body == body)
     );
 }
+
+/// A pass of more than 10⁹ steps is refused as one call, but runs in pieces (the checkpointed
+/// path of `rockcut cut`, which can be stopped and resumed).
+#[test]
+fn a_pass_longer_than_the_step_budget_runs_only_in_pieces() {
+    use rockcut::scene::cutter::{Pass, Profile};
+    let mut r = rig(1);
+    // A 10 m disc at 0.1 mm/s: a 0.57 m chord in about 5,700 s, over 10⁹ steps of this block.
+    let crawl = Pass {
+        profile: Profile::Disc {
+            cutter_radius_m: 10.0,
+            translational_speed_m_per_s: 1e-4,
+        },
+        rate_scale: 1.0,
+        ..params(1).pass()
+    };
+    let before = r.outputs().steps;
+    let e = r
+        .run_pass(0.03, &crawl, &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pass's duration") && e.contains("steps"), "{e}");
+    assert_eq!(r.outputs().steps, before, "the refused pass ran nothing");
+    assert!(!r.has_cutter(), "nor placed the cutter");
+    r.set_lateral_position(0.03).unwrap();
+    assert!(!r.continue_pass(&crawl, 10, &mut |_| {}).unwrap());
+    assert_eq!(r.outputs().steps, before + 10);
+}

@@ -155,16 +155,16 @@ pub(crate) fn in_ref<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, Failure>
     ffi_ptr::read(ptr).ok_or_else(|| Failure::null(name))
 }
 
-/// The `len` items at `ptr` (a NULL or misaligned `ptr`, or a `len` no array can have, is a
-/// failure).
+/// The `len` items at `ptr` (a NULL or misaligned `ptr` is a NULL-pointer failure, a `len` no
+/// array can have an invalid argument).
 pub(crate) fn in_slice<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], Failure> {
-    if ptr.is_null() {
+    if ptr.is_null() || !ptr.is_aligned() {
         return Err(Failure::null(name));
     }
     ffi_ptr::read_slice(ptr, len).ok_or_else(|| {
         Failure::new(
             ROCKCUT_ERR_INVALID_ARGUMENT,
-            format!("`{name}` is misaligned, or its length {len} is more than any array holds"),
+            format!("`{name}`: a length of {len} is more than any array holds"),
         )
     })
 }

@@ -6,6 +6,7 @@ use super::variables::{Causality, Kind, MICRO_PROPERTIES, VARIABLES, Variable, v
 use crate::error::Error;
 use crate::rig::{CuttingRig, RigOutputs};
 use crate::scene::description::{MaterialChoice, Scene};
+use crate::sim::MAX_STEPS_PER_CALL;
 use crate::specimen::{GenerationParams, Shape, Specimen};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -148,13 +149,13 @@ impl Snapshot {
             return Err(error("FMU state of another variable table"));
         }
         // What no state this FMU wrote can hold: each value of its variable's type and range,
-        // and a rig exactly when the state has one to step.
+        // and a rig in the states that step one.
         for (v, value) in VARIABLES.iter().zip(&snapshot.values) {
-            if kind_name(value) != kind_name(&start_value(v)) {
+            let expected = kind_name(&start_value(v));
+            if kind_name(value) != expected {
                 return Err(error(format!(
-                    "FMU state: `{}` is not a {}",
-                    v.name,
-                    kind_name(value)
+                    "FMU state: `{}` is not a {expected}",
+                    v.name
                 )));
             }
             if v.causality != Causality::Output {
@@ -405,6 +406,14 @@ impl Instance {
                 "fmi2DoStep: no cutting rig (initialisation did not build one)",
             ));
         };
+        // Refused before the cutter moves, and in the master's time.
+        let longest = rig.longest_interval_s() * rate;
+        if h > longest {
+            return Err(error(format!(
+                "fmi2DoStep: communicationStepSize {h} s needs more than {MAX_STEPS_PER_CALL} \
+                 DEM steps; at most {longest:.4e} s at rate_scale {rate}"
+            )));
+        }
         let stepped = rig
             .set_lateral_position(x)
             .and_then(|()| rig.advance(h / rate, p));
@@ -611,7 +620,7 @@ mod tests {
         let mut no_rig = Instance::new("t".into(), None).snapshot();
         no_rig.state = StepComplete;
         for (what, snapshot) in [
-            ("is not a Integer", wrong_kind),
+            ("`friction` is not a Real", wrong_kind),
             ("`friction` = -1", out_of_range),
             ("without its cutting rig", no_rig),
         ] {

@@ -229,6 +229,11 @@ pub fn run_dcb(
         .then(|| EndServo::add(&mut sim, material, lo, hi, params))
         .transpose()?;
     walls_added(&mut sim);
+    let speed = params.opening_speed_m_per_s;
+    // The longest the opening can run, the ramp and then full speed to the opening limit,
+    // checked before the preload runs.
+    let to_limit_s = params.max_opening_m / (2.0 * speed) + params.ramp_steps as Real * sim.dt();
+    sim.check_step_budget("opening_speed_m_per_s", speed, to_limit_s)?;
     if let Some(servo) = &servo {
         let shortening = params.end_compression_pa * width_m / elastic.0;
         servo.bring_on(&mut sim, shortening, params.record_every_steps)?;
@@ -238,10 +243,6 @@ pub fn run_dcb(
     let mut curve = Vec::new();
     let mut energy = Vec::new();
     let (mut peak, mut peak_index, mut opening, mut opening_steps) = (0.0, 0, 0.0, 0_u64);
-    let speed = params.opening_speed_m_per_s;
-    // The longest this can run: the ramp, then full speed until the opening limit.
-    let to_limit_s = params.max_opening_m / (2.0 * speed) + params.ramp_steps as Real * sim.dt();
-    sim.check_step_budget("opening_speed_m_per_s", speed, to_limit_s)?;
     let loading_work = |sim: &Simulation| sim.walls[top].work + sim.walls[bottom].work;
     loop {
         let (opening_before, work_before) = (opening, loading_work(&sim));
