@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from src/fmi2/variables.rs by `cargo xtask generate`: do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{472cbf04-4b5d-3078-d091-a12fbc4e8955}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rockcut" guid="{496b1d24-67ea-eefb-2ce4-92503333bf3e}" description="2D bonded-particle DEM of hard-rock cutting by a TBM disc cutter (LCM rig): penetration in; normal force, energy and chip area out" generationTool="rockcut 0.2.0" version="0.2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rockcut" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -52,7 +52,7 @@
       <Real unit="m" min="0.0001" max="1.0" start="0.0084"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="flank_angle" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Flank inclination from the vertical">
+    <ScalarVariable name="flank_angle_deg" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Flank inclination from the vertical">
       <Real unit="deg" min="0.0" max="80.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 9 -->

@@ -200,7 +200,7 @@ pub const VARIABLES: &[Variable] = &[
         "Width of the cutter's flat tip",
     ),
     real(
-        "flank_angle",
+        "flank_angle_deg",
         Parameter,
         20.0,
         "deg",
