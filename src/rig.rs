@@ -499,11 +499,6 @@ impl CuttingRig {
         self.passes().iter().map(|p| p.work_j_per_m).sum()
     }
 
-    /// The longest interval one call may advance at the current time step (s).
-    pub fn longest_interval_s(&self) -> Real {
-        crate::sim::MAX_STEPS_PER_CALL as Real * self.sim.dt()
-    }
-
     pub fn simulation(&self) -> &Simulation {
         &self.sim
     }

@@ -643,7 +643,7 @@ impl Simulation {
         value: impl std::fmt::Display,
         duration_s: Real,
     ) -> Result<()> {
-        let limit = MAX_STEPS_PER_CALL as Real * self.dt;
+        let limit = self.longest_run_s();
         if duration_s.is_finite() && duration_s <= limit {
             Ok(())
         } else {
@@ -659,25 +659,32 @@ impl Simulation {
         }
     }
 
+    /// The longest run one call may make at the current time step (s).
+    pub fn longest_run_s(&self) -> Real {
+        MAX_STEPS_PER_CALL as Real * self.dt
+    }
+
     /// Advances by whole steps until the clock reaches `t_end` to within half a step.
     pub fn advance_to(&mut self, t_end: Real) -> Result<u64> {
-        if t_end.is_nan() {
-            return Err(Error::invalid("t_end", t_end, "a time (s)"));
-        }
         self.check_step_budget("t_end", t_end, t_end - self.time_s)?;
-        let mut n = 0;
-        while self.time_s + 0.5 * self.dt < t_end {
-            self.step()?;
-            n += 1;
-        }
-        Ok(n)
+        self.run_until(t_end)
     }
 
     /// Advances by `duration` seconds (rounded to whole steps).
     pub fn advance(&mut self, duration: Real) -> Result<u64> {
         check_range("duration", duration, 0.0, Real::MAX, "≥ 0 s")?;
         self.check_step_budget("duration", duration, duration)?;
-        self.advance_to(self.time_s + duration)
+        self.run_until(self.time_s + duration)
+    }
+
+    /// The stepping loop of `advance`/`advance_to`, once the caller has checked the budget.
+    fn run_until(&mut self, t_end: Real) -> Result<u64> {
+        let mut n = 0;
+        while self.time_s + 0.5 * self.dt < t_end {
+            self.step()?;
+            n += 1;
+        }
+        Ok(n)
     }
 
     /// One explicit time step (see the module docs for the order).
@@ -1263,7 +1270,7 @@ mod tests {
     #[test]
     fn a_run_of_more_than_a_billion_steps_is_refused_before_it_starts() {
         let mut sim = pair();
-        let longest = MAX_STEPS_PER_CALL as Real * sim.dt();
+        let longest = sim.longest_run_s();
         let e = sim.advance(2.0 * longest).unwrap_err().to_string();
         assert!(
             e.contains("`duration`") && e.contains("1000000000 steps"),

@@ -414,15 +414,20 @@ fn the_rust_fmi_crate_imports_the_packaged_fmu_and_runs_steps() {
         vr("lateral_position"),
     );
     let (penetration, energy) = (vr("penetration"), vr("energy"));
-    let mut instance = import.instantiate_cs("rust-fmi", false, false).unwrap();
-    Common::set_real(
-        &mut instance,
-        &[grain, width, height, lateral],
-        &[5.0, 0.04, 0.02, 0.014],
-    )
-    .unwrap();
-    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, Some(0.01)).unwrap();
-    FmiInstance::exit_initialization_mode(&mut instance).unwrap();
+    // A small block, initialised for a run that ends at `stop_time` (None: open-ended).
+    let small_block = |stop_time: Option<f64>| {
+        let mut instance = import.instantiate_cs("rust-fmi", false, false).unwrap();
+        Common::set_real(
+            &mut instance,
+            &[grain, width, height, lateral],
+            &[5.0, 0.04, 0.02, 0.014],
+        )
+        .unwrap();
+        FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, stop_time).unwrap();
+        FmiInstance::exit_initialization_mode(&mut instance).unwrap();
+        instance
+    };
+    let mut instance = small_block(Some(0.01));
     let mut t = 0.0;
     for k in 1..=5 {
         Common::set_real(&mut instance, &[penetration], &[0.0003 * k as f64]).unwrap();
@@ -438,15 +443,7 @@ fn the_rust_fmi_crate_imports_the_packaged_fmu_and_runs_steps() {
     // With no stop time, a step of more than 10⁹ DEM steps is refused before it runs: 20,000 s
     // of master time is 800 s of DEM time at the default rate scale 25 (inside the rig's 1000 s
     // interval range), about 2e9 steps of this block's 4e-7 s.
-    let mut open_ended = import.instantiate_cs("rust-fmi", false, false).unwrap();
-    Common::set_real(
-        &mut open_ended,
-        &[grain, width, height, lateral],
-        &[5.0, 0.04, 0.02, 0.014],
-    )
-    .unwrap();
-    FmiInstance::enter_initialization_mode(&mut open_ended, None, 0.0, None).unwrap();
-    FmiInstance::exit_initialization_mode(&mut open_ended).unwrap();
+    let mut open_ended = small_block(None);
     assert!(open_ended.do_step(0.0, 20_000.0, true).is_err());
     let mut steps_run = [0.0];
     Common::get_real(&mut open_ended, &[vr("dem_time")], &mut steps_run).unwrap();

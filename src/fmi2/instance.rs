@@ -407,7 +407,7 @@ impl Instance {
             ));
         };
         // Refused before the cutter moves, and in the master's time.
-        let longest = rig.longest_interval_s() * rate;
+        let longest = rig.simulation().longest_run_s() * rate;
         if h > longest {
             return Err(error(format!(
                 "fmi2DoStep: communicationStepSize {h} s needs more than {MAX_STEPS_PER_CALL} \
