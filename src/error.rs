@@ -88,6 +88,27 @@ impl std::error::Error for Error {
     }
 }
 
+/// The allowed range of a setting, inclusive at both ends. One constant serves the setting's
+/// validator and the FMU's declared min/max, so the two cannot drift apart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub min: f64,
+    pub max: f64,
+    /// The range as the error message states it, in the field's units.
+    pub allowed: &'static str,
+}
+
+impl Bounds {
+    pub const fn new(min: f64, max: f64, allowed: &'static str) -> Bounds {
+        Bounds { min, max, allowed }
+    }
+
+    /// Checks that `value` of `field` is finite and inside the bounds.
+    pub fn check(&self, field: &str, value: f64) -> Result<()> {
+        check_range(field, value, self.min, self.max, self.allowed)
+    }
+}
+
 /// Checks that `value` is finite and inside `[lo, hi]`, both bounds inclusive; `allowed` states
 /// the range for the message.
 pub fn check_range(field: &str, value: f64, lo: f64, hi: f64, allowed: &str) -> Result<()> {

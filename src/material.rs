@@ -1,10 +1,17 @@
 //! Micro properties of a synthetic rock (the PFC2D contact-bond model), their validation,
 //! and the built-in material files.
 
-use crate::error::{Error, Result, check_positive, check_range};
+use crate::error::{Bounds, Error, Result, check_positive};
 use crate::math::{DEPTH_M, Real};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Particle density (kg/m³).
+pub const DENSITY_KG_PER_M3: Bounds = Bounds::new(1.0, 1.0e5, "1 to 1e5 kg/m³");
+/// Normal-to-shear contact stiffness ratio kn/ks.
+pub const STIFFNESS_RATIO: Bounds = Bounds::new(0.1, 100.0, "kn/ks from 0.1 to 100");
+/// Particle friction coefficient.
+pub const FRICTION: Bounds = Bounds::new(0.0, 10.0, "0 to 10");
 
 /// How particle radii are drawn between `radius_min_m` and `radius_max_m`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -118,21 +125,9 @@ impl Material {
 
     /// Rejects values that would make the model meaningless or unstable.
     pub fn validate(&self) -> Result<()> {
-        check_range(
-            "density_kg_per_m3",
-            self.density_kg_per_m3,
-            1.0,
-            1.0e5,
-            "1 to 1e5 kg/m³",
-        )?;
+        DENSITY_KG_PER_M3.check("density_kg_per_m3", self.density_kg_per_m3)?;
         check_positive("contact_modulus_pa", self.contact_modulus_pa)?;
-        check_range(
-            "stiffness_ratio",
-            self.stiffness_ratio,
-            0.1,
-            100.0,
-            "kn/ks from 0.1 to 100",
-        )?;
+        STIFFNESS_RATIO.check("stiffness_ratio", self.stiffness_ratio)?;
         check_positive(
             "bond_normal_strength_n_per_m",
             self.bond_normal_strength_n_per_m,
@@ -141,7 +136,7 @@ impl Material {
             "bond_shear_strength_n_per_m",
             self.bond_shear_strength_n_per_m,
         )?;
-        check_range("friction", self.friction, 0.0, 10.0, "0 to 10")?;
+        FRICTION.check("friction", self.friction)?;
         check_positive("radius_min_m", self.radius_min_m)?;
         check_positive("radius_max_m", self.radius_max_m)?;
         if self.radius_max_m < self.radius_min_m {

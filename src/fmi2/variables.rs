@@ -64,11 +64,25 @@ const fn real(
     }
 }
 
-use crate::material::Material;
+use crate::error::Bounds;
+use crate::material::{DENSITY_KG_PER_M3, FRICTION, Material, STIFFNESS_RATIO};
+use crate::scene::cutter::{CUTTER_RADIUS_M, PENETRATION_M, RATE_SCALE, SPEED_M_PER_S};
+use crate::scene::description::{BLOCK_SIZE_M, GRAIN_SCALE};
+use crate::scene::lcm::{FLANK_ANGLE_DEG, TIP_WIDTH_M, TOOL_FRICTION};
 use Causality::{Input, Output, Parameter};
 
 const NONE: (Option<f64>, Option<f64>) = (None, None);
 const POSITIVE: (Option<f64>, Option<f64>) = (Some(0.0), None);
+
+/// The declared range of a parameter: its validator's bounds.
+const fn within(b: Bounds) -> (Option<f64>, Option<f64>) {
+    (Some(b.min), Some(b.max))
+}
+
+/// A micro property: 0 keeps the named material's value, anything else must be in `b`.
+const fn zero_or(b: Bounds) -> (Option<f64>, Option<f64>) {
+    (Some(0.0), Some(b.max))
+}
 
 /// Value references: the index in `VARIABLES`.
 pub mod vr {
@@ -154,7 +168,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         2.0,
         "1",
-        (Some(0.2), Some(10.0)),
+        within(GRAIN_SCALE),
         "Grain-size factor: radii and bond strengths x F; 1 is the paper's resolution (~23,500 disks)",
     ),
     real(
@@ -162,7 +176,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.2,
         "m",
-        (Some(1e-3), Some(10.0)),
+        within(BLOCK_SIZE_M),
         "Width of the rock block",
     ),
     real(
@@ -170,7 +184,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.07,
         "m",
-        (Some(1e-3), Some(10.0)),
+        within(BLOCK_SIZE_M),
         "Height of the rock block",
     ),
     Variable {
@@ -188,7 +202,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.004,
         "m",
-        (Some(1e-5), Some(1.0)),
+        within(PENETRATION_M),
         "Penetration the cutter's flanks are sized for; inputs may reach twice it",
     ),
     real(
@@ -196,7 +210,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0084,
         "m",
-        (Some(1e-4), Some(1.0)),
+        within(TIP_WIDTH_M),
         "Width of the cutter's flat tip",
     ),
     real(
@@ -204,7 +218,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         20.0,
         "deg",
-        (Some(0.0), Some(80.0)),
+        within(FLANK_ANGLE_DEG),
         "Flank inclination from the vertical",
     ),
     real(
@@ -212,7 +226,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         25.0,
         "1",
-        (Some(1.0), Some(1e6)),
+        within(RATE_SCALE),
         "Loading-rate scaling: a communication step h advances the DEM by h / rate_scale",
     ),
     real(
@@ -220,6 +234,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.7,
         "1",
+        // The validator's range is [0, 1); its closed bound is declared.
         (Some(0.0), Some(0.999)),
         "PFC local damping coefficient",
     ),
@@ -228,7 +243,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0,
         "1",
-        (Some(0.0), Some(10.0)),
+        within(TOOL_FRICTION),
         "Friction coefficient between cutter and rock",
     ),
     Variable {
@@ -370,7 +385,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0,
         "1",
-        (Some(0.0), Some(100.0)),
+        zero_or(STIFFNESS_RATIO),
         "Micro property kn/ks (0.1 to 100); 0: the named material's",
     ),
     real(
@@ -394,7 +409,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0,
         "1",
-        (Some(0.0), Some(10.0)),
+        zero_or(FRICTION),
         "Micro property: particle friction coefficient (up to 10); 0: the named material's",
     ),
     real(
@@ -402,7 +417,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0,
         "kg/m3",
-        (Some(0.0), Some(1e5)),
+        zero_or(DENSITY_KG_PER_M3),
         "Particle density (1 to 1e5); 0: the named material's",
     ),
     real(
@@ -410,7 +425,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.0635,
         "m",
-        (Some(1e-3), Some(10.0)),
+        within(CUTTER_RADIUS_M),
         "Disc radius Rc of the paper's Eq. 5-6 profile (gives pass_duration; the master sends the penetration)",
     ),
     real(
@@ -418,7 +433,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         0.254,
         "m/s",
-        (Some(1e-4), Some(100.0)),
+        within(SPEED_M_PER_S),
         "Translational speed of the disc in Eq. 5-6 (gives pass_duration)",
     ),
     real(

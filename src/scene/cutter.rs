@@ -1,9 +1,18 @@
 //! The disc cutter seen in the 2D section: how deep it is at each moment of a pass (the paper's
 //! Eq. 5–6, or a constant speed), and its outline (a flat tip with inclined flanks).
 
-use crate::error::{Error, Result, check_range};
+use crate::error::{Bounds, Error, Result};
 use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};
+
+/// Depth of one pass (m).
+pub const PENETRATION_M: Bounds = Bounds::new(1e-5, 1.0, "10 µm to 1 m");
+/// Loading-rate scaling: how many times faster than the real disc a pass runs.
+pub const RATE_SCALE: Bounds = Bounds::new(1.0, 1e6, "1 to 1e6");
+/// Disc radius Rc of Eq. 5–6 (m).
+pub const CUTTER_RADIUS_M: Bounds = Bounds::new(1e-3, 10.0, "1 mm to 10 m");
+/// The disc's translational speed, or the constant plunge speed (m/s).
+pub const SPEED_M_PER_S: Bounds = Bounds::new(1e-4, 100.0, "1e-4 to 100 m/s");
 
 /// How the cutter's depth below the surface follows time during one pass.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -36,13 +45,7 @@ impl Profile {
                 cutter_radius_m,
                 translational_speed_m_per_s,
             } => {
-                check_range(
-                    "cutter_radius_m",
-                    cutter_radius_m,
-                    1e-3,
-                    10.0,
-                    "1 mm to 10 m",
-                )?;
+                CUTTER_RADIUS_M.check("cutter_radius_m", cutter_radius_m)?;
                 if penetration_m >= cutter_radius_m {
                     return Err(Error::invalid(
                         "penetration_m",
@@ -50,21 +53,11 @@ impl Profile {
                         "less than the cutter radius",
                     ));
                 }
-                check_range(
-                    "translational_speed_m_per_s",
-                    translational_speed_m_per_s,
-                    1e-4,
-                    100.0,
-                    "1e-4 to 100 m/s",
-                )
+                SPEED_M_PER_S.check("translational_speed_m_per_s", translational_speed_m_per_s)
             }
-            Profile::ConstantSpeed { speed_m_per_s } => check_range(
-                "speed_m_per_s",
-                speed_m_per_s,
-                1e-4,
-                100.0,
-                "1e-4 to 100 m/s",
-            ),
+            Profile::ConstantSpeed { speed_m_per_s } => {
+                SPEED_M_PER_S.check("speed_m_per_s", speed_m_per_s)
+            }
         }
     }
 }
@@ -80,14 +73,8 @@ pub struct Pass {
 
 impl Pass {
     pub fn validate(&self) -> Result<()> {
-        check_range(
-            "penetration_m",
-            self.penetration_m,
-            1e-5,
-            1.0,
-            "10 µm to 1 m",
-        )?;
-        check_range("rate_scale", self.rate_scale, 1.0, 1e6, "1 to 1e6")?;
+        PENETRATION_M.check("penetration_m", self.penetration_m)?;
+        RATE_SCALE.check("rate_scale", self.rate_scale)?;
         self.profile.validate(self.penetration_m)
     }
 

@@ -3,12 +3,17 @@
 //! struct and the FMU's parameters all turn into, so they cannot disagree on a default.
 
 use super::lcm::LcmParams;
-use crate::error::{Error, Result, check_range};
+use crate::error::{Bounds, Error, Result};
 use crate::material::Material;
 use crate::math::Real;
 use crate::specimen::{GenerationParams, Shape, Specimen};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// Grain-size factor: radii and bond strengths × F (1 is the paper's resolution).
+pub const GRAIN_SCALE: Bounds = Bounds::new(0.2, 10.0, "0.2 to 10");
+/// Width and height of the rock block (m).
+pub const BLOCK_SIZE_M: Bounds = Bounds::new(1e-3, 10.0, "1 mm to 10 m");
 
 /// The material of a scene: a built-in name or file path, or the micro properties inline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -79,21 +84,9 @@ impl Scene {
 
     /// Checks every number before anything is built.
     pub fn validate(&self) -> Result<()> {
-        check_range("grain_scale", self.grain_scale, 0.2, 10.0, "0.2 to 10")?;
-        check_range(
-            "block_width_m",
-            self.block_width_m,
-            1e-3,
-            10.0,
-            "1 mm to 10 m",
-        )?;
-        check_range(
-            "block_height_m",
-            self.block_height_m,
-            1e-3,
-            10.0,
-            "1 mm to 10 m",
-        )?;
+        GRAIN_SCALE.check("grain_scale", self.grain_scale)?;
+        BLOCK_SIZE_M.check("block_width_m", self.block_width_m)?;
+        BLOCK_SIZE_M.check("block_height_m", self.block_height_m)?;
         if let MaterialChoice::Inline(m) = &self.material {
             m.validate()?;
         }
@@ -114,7 +107,7 @@ impl Scene {
     /// The material at the scene's grain size.
     pub fn material(&self) -> Result<Material> {
         let m = self.material_unscaled()?;
-        check_range("grain_scale", self.grain_scale, 0.2, 10.0, "0.2 to 10")?;
+        GRAIN_SCALE.check("grain_scale", self.grain_scale)?;
         Ok(m.at_grain_scale(self.grain_scale))
     }
 

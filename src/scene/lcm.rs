@@ -7,13 +7,20 @@ use super::cutter::{Pass, Profile, Section};
 use super::{RunSummary, check_steps};
 use crate::chips::Debris;
 use crate::chips::MainChipRule;
-use crate::error::{Error, Result, check_range};
+use crate::error::{Bounds, Error, Result, check_range};
 use crate::material::Material;
 use crate::math::Real;
 use crate::rig::CuttingRig;
 use crate::sim::{SimConfig, Simulation};
 use crate::specimen::Specimen;
 use serde::{Deserialize, Serialize};
+
+/// Width of the cutter's flat tip (m).
+pub const TIP_WIDTH_M: Bounds = Bounds::new(1e-4, 1.0, "0.1 mm to 1 m");
+/// Inclination of the cutter's flanks from the vertical (degrees).
+pub const FLANK_ANGLE_DEG: Bounds = Bounds::new(0.0, 80.0, "0 to 80 degrees from the vertical");
+/// Friction coefficient between the cutter and the rock.
+pub const TOOL_FRICTION: Bounds = Bounds::new(0.0, 10.0, "0 to 10");
 
 /// The cutting test. Defaults: the paper's 20 × 7 cm block, 8.4 mm tip, Rc 63.5 mm at
 /// 0.254 m/s, p = 4 mm, s = 4 cm, passes centred on the block.
@@ -115,14 +122,8 @@ impl LcmParams {
                 ),
             ));
         }
-        check_range("tip_width_m", self.tip_width_m, 1e-4, 1.0, "0.1 mm to 1 m")?;
-        check_range(
-            "flank_angle_deg",
-            self.flank_angle_deg,
-            0.0,
-            80.0,
-            "0 to 80 degrees from the vertical",
-        )?;
+        TIP_WIDTH_M.check("tip_width_m", self.tip_width_m)?;
+        FLANK_ANGLE_DEG.check("flank_angle_deg", self.flank_angle_deg)?;
         let section = self.section();
         // Shown rounded down, so that the bound as printed is allowed.
         let max_edge = (section.max_edge_radius_m() * 1e6).floor() * 1e-6;
@@ -152,7 +153,7 @@ impl LcmParams {
                 &format!("both cutters inside the block, 0 to {block_width_m} m"),
             ));
         }
-        check_range("tool_friction", self.tool_friction, 0.0, 10.0, "0 to 10")?;
+        TOOL_FRICTION.check("tool_friction", self.tool_friction)?;
         self.main_chip_rule().validate()?;
         if let Some(f) = self.chip_damage_threshold {
             check_range("chip_damage_threshold", f, 0.0, 1.0, "0 to 1")?;
