@@ -1420,7 +1420,8 @@ impl CaseObserver for CaseFiles<'_> {
 fn print_cut(r: &LcmResult) {
     let se = match (r.specific_energy_j_per_m3, r.main_chip_neck_bonds) {
         (Some(e), Some(neck)) if neck > 0 => {
-            format!("specific energy {e:.3e} J/m³ (main chip hinged by {neck} bonds)")
+            let bonds = if neck == 1 { "bond" } else { "bonds" };
+            format!("specific energy {e:.3e} J/m³ (main chip hinged by {neck} {bonds})")
         }
         (Some(e), _) => format!("specific energy {e:.3e} J/m³"),
         (None, _) => "isolated chipping (groove)".to_string(),
