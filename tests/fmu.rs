@@ -299,7 +299,13 @@ fn the_optimum_s_over_p_through_the_fmu_is_the_cli_s_for_the_mean_over_seeds() {
             .collect()
     };
     let (cli_points, fmu_points) = (mean_points(&cli), mean_points(&through_fmu));
-    println!("CLI {cli_points:?}\nFMU {fmu_points:?}");
+    let chipped = |energies: &[Vec<f64>]| energies.iter().map(Vec::len).collect::<Vec<_>>();
+    println!(
+        "CLI {cli_points:?}, seeds with a main chip {:?}\nFMU {fmu_points:?}, seeds with a main \
+         chip {:?}",
+        chipped(&cli),
+        chipped(&through_fmu)
+    );
     let (a, b) = (
         optimum_of(&cli_points).unwrap(),
         optimum_of(&fmu_points).unwrap(),
