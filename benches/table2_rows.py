@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""The rows of docs/reproduction.md's Table 2 comparison, and the issue's three criteria, from
+finished cuts' cut.json files, so that the table is computed, not copied by hand.
+
+    benches/table2_rows.py docs/table2-r1-g2/sensitivity/g1-edge1-p*.json
+
+Each file is one `rockcut cut` case; its penetration and spacing pick the paper's row. Cases
+the paper's table does not have are skipped with a note. Standard library only.
+"""
+import json
+import sys
+
+# Table 2 of the paper (../shared/reference/table2_multi_indentation.csv): (p mm, s mm) ->
+# (total energy J/m, chip area m², specific energy J/m³); None: "minor isolated chipping".
+PAPER = {
+    (4.0, 30.0): (1704, 9.17e-5, 1.86e7),
+    (4.0, 40.0): (1704, 1.14e-4, 1.50e7),
+    (4.0, 50.0): (1988, 1.19e-4, 1.66e7),
+    (4.0, 63.5): (1953, None, None),
+    (5.0, 40.0): (1736, 7.35e-5, 2.36e7),
+    (5.0, 50.0): (1678, 9.53e-5, 1.76e7),
+    (5.0, 55.0): (1905, 9.72e-5, 1.96e7),
+    (5.0, 61.0): (1922, None, None),
+}
+
+
+def sci(x):
+    """1.23e-4 style, the docs' way of writing areas and energies."""
+    mantissa, exponent = f"{x:.2e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def grouped(x):
+    return f"{round(x):,}"
+
+
+def row(case):
+    p_mm, s_mm = 1e3 * case["penetration_m"], 1e3 * case["spacing_m"]
+    paper_work, paper_chip, paper_se = PAPER[(round(p_mm, 1), round(s_mm, 1))]
+    paper = f"{grouped(paper_work)}, " + (
+        f"{sci(paper_chip)}, {sci(paper_se)}" if paper_chip else "groove"
+    )
+    passes = [q["work_j_per_m"] for q in case["passes"]]
+    work = case["total_work_j_per_m"]
+    ours = " + ".join(grouped(w) for w in passes) + f" = {grouped(work)}"
+    main = case["main_chip_area_m2"]
+    chips = case["chip_area_m2"]
+    if main:
+        neck = case["main_chip_neck_bonds"]
+        held = "loose" if neck == 0 else f"a slab ({neck} bond{'s' if neck != 1 else ''})"
+        over_main = work / main
+        over_all = work / chips
+
+        def ratio(se):
+            return f" ({se / paper_se:.2f})" if paper_se else ""
+
+        main_cells = [
+            f"{sci(main)}, {held}",
+            f"**{sci(over_main)}**{ratio(over_main)}",
+            sci(chips),
+            f"{sci(over_all)}{ratio(over_all)}",
+        ]
+    else:
+        main_cells = ["groove", "–", sci(chips), "–"]
+    cells = [f"{p_mm:g}", f"{s_mm:g}", f"{s_mm / p_mm:.1f}", paper, ours,
+             f"{work / paper_work:.2f}"] + main_cells
+    return "| " + " | ".join(cells) + " |"
+
+
+def criteria(cases):
+    """The issue's three criteria, per penetration, on both chip measures."""
+    lines = []
+    for p in sorted({round(1e3 * c["penetration_m"], 1) for c in cases}):
+        row_cases = sorted((c for c in cases if round(1e3 * c["penetration_m"], 1) == p),
+                           key=lambda c: c["s_over_p"])
+        chipped = [c for c in row_cases if c["main_chip_area_m2"]]
+        for name, area in (("main chip", "main_chip_area_m2"), ("every chip", "chip_area_m2")):
+            if not chipped:
+                lines.append(f"p {p:g} mm, {name}: no case formed a main chip")
+                continue
+            best = min(chipped, key=lambda c: c["total_work_j_per_m"] / c[area])
+            within = all(
+                0.5 <= (c["total_work_j_per_m"] / c[area])
+                / PAPER[(p, round(1e3 * c["spacing_m"], 1))][2] <= 2.0
+                for c in chipped if PAPER[(p, round(1e3 * c["spacing_m"], 1))][2])
+            lines.append(
+                f"p {p:g} mm, {name}: minimum at s/p {best['s_over_p']:.1f} "
+                f"({'in' if 8 <= best['s_over_p'] <= 12 else 'outside'} 8–12); "
+                f"{'all' if within else 'not all'} within a factor 2 of the paper's")
+        widest = row_cases[-1]
+        lines.append(f"p {p:g} mm: widest spacing s/p {widest['s_over_p']:.1f} "
+                     f"{'a groove' if not widest['main_chip_area_m2'] else 'a main chip'} "
+                     f"({len(row_cases)} of 4 spacings run)")
+    return lines
+
+
+def main(paths):
+    cases = []
+    for path in paths:
+        with open(path) as f:
+            case = json.load(f)
+        key = (round(1e3 * case["penetration_m"], 1), round(1e3 * case["spacing_m"], 1))
+        if key not in PAPER:
+            print(f"skipped {path}: p {key[0]} mm, s {key[1]} mm is not in Table 2",
+                  file=sys.stderr)
+            continue
+        cases.append(case)
+    cases.sort(key=lambda c: (c["penetration_m"], c["spacing_m"]))
+    print("| p (mm) | s (mm) | s/p | paper: work, chip, SE | ours: work, pass 1 + 2 | "
+          "work ours / paper | main chip (held by) | work / main chip (× paper) | "
+          "every chip | work / every chip (× paper) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for case in cases:
+        print(row(case))
+    print()
+    for line in criteria(cases):
+        print(line)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    main(sys.argv[1:])
