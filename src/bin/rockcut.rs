@@ -1102,8 +1102,9 @@ fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
         println!(
             "  neck of at most {k:>3} bonds: chips {area:.3e} m², main chip {}, specific energy {}",
             main.map_or("none".into(), |c| format!(
-                "{:.3e} m² (held by {} bonds)",
-                c.area_m2, c.neck_bonds
+                "{:.3e} m² (held by {})",
+                c.area_m2,
+                bonds(c.neck_bonds)
             )),
             main.map_or("— (groove)".into(), |_| format!(
                 "{:.3e} J/m³",
@@ -1417,11 +1418,18 @@ impl CaseObserver for CaseFiles<'_> {
     }
 }
 
+/// "1 bond", "3 bonds".
+fn bonds(n: usize) -> String {
+    format!("{n} bond{}", if n == 1 { "" } else { "s" })
+}
+
 fn print_cut(r: &LcmResult) {
     let se = match (r.specific_energy_j_per_m3, r.main_chip_neck_bonds) {
         (Some(e), Some(neck)) if neck > 0 => {
-            let bonds = if neck == 1 { "bond" } else { "bonds" };
-            format!("specific energy {e:.3e} J/m³ (main chip hinged by {neck} {bonds})")
+            format!(
+                "specific energy {e:.3e} J/m³ (main chip hinged by {})",
+                bonds(neck)
+            )
         }
         (Some(e), _) => format!("specific energy {e:.3e} J/m³"),
         (None, _) => "isolated chipping (groove)".to_string(),
