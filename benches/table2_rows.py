@@ -24,6 +24,11 @@ PAPER = {
 }
 
 
+def key(case):
+    """The case's (p mm, s mm), the key of its row in PAPER."""
+    return round(1e3 * case["penetration_m"], 1), round(1e3 * case["spacing_m"], 1)
+
+
 def sci(x):
     """1.23e-4 style, the docs' way of writing areas and energies."""
     mantissa, exponent = f"{x:.2e}".split("e")
@@ -35,8 +40,8 @@ def grouped(x):
 
 
 def row(case):
-    p_mm, s_mm = 1e3 * case["penetration_m"], 1e3 * case["spacing_m"]
-    paper_work, paper_chip, paper_se = PAPER[(round(p_mm, 1), round(s_mm, 1))]
+    p_mm, s_mm = key(case)
+    paper_work, paper_chip, paper_se = PAPER[(p_mm, s_mm)]
     paper = f"{grouped(paper_work)}, " + (
         f"{sci(paper_chip)}, {sci(paper_se)}" if paper_chip else "groove"
     )
@@ -70,9 +75,8 @@ def row(case):
 def criteria(cases):
     """The issue's three criteria, per penetration, on both chip measures."""
     lines = []
-    for p in sorted({round(1e3 * c["penetration_m"], 1) for c in cases}):
-        row_cases = sorted((c for c in cases if round(1e3 * c["penetration_m"], 1) == p),
-                           key=lambda c: c["s_over_p"])
+    for p in sorted({key(c)[0] for c in cases}):
+        row_cases = sorted((c for c in cases if key(c)[0] == p), key=lambda c: c["s_over_p"])
         chipped = [c for c in row_cases if c["main_chip_area_m2"]]
         for name, area in (("main chip", "main_chip_area_m2"), ("every chip", "chip_area_m2")):
             if not chipped:
@@ -80,9 +84,8 @@ def criteria(cases):
                 continue
             best = min(chipped, key=lambda c: c["total_work_j_per_m"] / c[area])
             within = all(
-                0.5 <= (c["total_work_j_per_m"] / c[area])
-                / PAPER[(p, round(1e3 * c["spacing_m"], 1))][2] <= 2.0
-                for c in chipped if PAPER[(p, round(1e3 * c["spacing_m"], 1))][2])
+                0.5 <= c["total_work_j_per_m"] / c[area] / PAPER[key(c)][2] <= 2.0
+                for c in chipped if PAPER[key(c)][2])
             lines.append(
                 f"p {p:g} mm, {name}: minimum at s/p {best['s_over_p']:.1f} "
                 f"({'in' if 8 <= best['s_over_p'] <= 12 else 'outside'} 8–12); "
@@ -99,9 +102,9 @@ def main(paths):
     for path in paths:
         with open(path) as f:
             case = json.load(f)
-        key = (round(1e3 * case["penetration_m"], 1), round(1e3 * case["spacing_m"], 1))
-        if key not in PAPER:
-            print(f"skipped {path}: p {key[0]} mm, s {key[1]} mm is not in Table 2",
+        p_mm, s_mm = key(case)
+        if (p_mm, s_mm) not in PAPER:
+            print(f"skipped {path}: p {p_mm} mm, s {s_mm} mm is not in Table 2",
                   file=sys.stderr)
             continue
         cases.append(case)
