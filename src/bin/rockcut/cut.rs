@@ -1,0 +1,394 @@
+//! The `cut` command: one two-pass cut, its progress, checkpoints and files.
+
+use crate::args::LcmArgs;
+use crate::report::{cut_summary, print_cut, print_written, spinner, to_json, write_file};
+use clap::Args;
+use indicatif::ProgressBar;
+use rockcut::chips::Debris;
+use rockcut::output::{csv::write_csv, picture, vtk};
+use rockcut::rig::CuttingRig;
+use rockcut::scene::lcm::{
+    ForcePoint, LcmEvent, LcmParams, LcmResult, continue_lcm, picture_groups,
+};
+use rockcut::sim::Simulation;
+use rockcut::{Error, Material};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(Args)]
+pub(crate) struct CutArgs {
+    #[command(flatten)]
+    lcm: LcmArgs,
+    /// Spacing s between the two passes (mm).
+    #[arg(long, default_value_t = 40.0)]
+    spacing_mm: f64,
+    /// Output folder.
+    #[arg(long, default_value = "results/cut")]
+    out: PathBuf,
+    /// Save the whole cut to OUT/checkpoint.bin about every this many minutes of wall time
+    /// (0: never), so a long cut stopped part-way can go on with --resume. It is removed when
+    /// the cut finishes.
+    #[arg(long, default_value_t = 10.0)]
+    checkpoint_every_min: f64,
+    /// Go on from OUT/checkpoint.bin instead of starting over: run the same command again with
+    /// --resume. The numbers are those of a cut run in one go, to the bit; a checkpoint of
+    /// another scene (material, seed, block, any cut setting) is refused.
+    #[arg(long)]
+    resume: bool,
+}
+
+/// Steps between the points at which a cut may be checkpointed (a few seconds of wall time at
+/// paper resolution).
+const CHECKPOINT_STEPS: u64 = 10_000;
+
+pub(crate) fn run_cut(args: &CutArgs) -> Result<(), Error> {
+    let material = args.lcm.material()?;
+    let params = args.lcm.params(args.spacing_mm * 1e-3);
+    params.validate(
+        args.lcm.block_width_mm * 1e-3,
+        args.lcm.block_height_mm * 1e-3,
+    )?;
+    if !(args.checkpoint_every_min.is_finite()
+        && (0.0..=MAX_CHECKPOINT_MIN).contains(&args.checkpoint_every_min))
+    {
+        return Err(Error::invalid(
+            "--checkpoint-every-min",
+            args.checkpoint_every_min,
+            &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
+        ));
+    }
+    let scene = cut_scene(&material, &params, args.lcm.run.seed, args.lcm.block_mm());
+    let checkpoint = Checkpoint::new(&args.out, scene.clone());
+    let rig = if args.resume {
+        let rig = checkpoint.load(params.sim.threads)?;
+        let at = rig.outputs();
+        eprintln!(
+            "resuming {}: pass {} of 2, {} steps done, simulated time {:.6} s",
+            checkpoint.state.display(),
+            at.passes.max(1),
+            at.steps,
+            at.time_s
+        );
+        rig
+    } else {
+        checkpoint.refuse_to_overwrite()?;
+        let block = args.lcm.block(&material)?;
+        CuttingRig::new(&material, &block, &params)?
+    };
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let started = Instant::now();
+    let every = Duration::from_secs_f64(60.0 * args.checkpoint_every_min);
+    let mut last_saved = Instant::now();
+    let bar = spinner("cutting");
+    let mut progress =
+        CutProgress::new(2.0 * params.pass().duration_s(), rig.simulation().time_s());
+    let mut picture_error = None;
+    let run = continue_lcm(rig, &params, CHECKPOINT_STEPS, &mut |event| match event {
+        LcmEvent::Point(k, q) => progress.report(&bar, k, q),
+        LcmEvent::PassDone(k, sim, debris) => {
+            if let Err(e) = write_pass_pictures(&args.out, k, sim, debris) {
+                picture_error.get_or_insert(e);
+            }
+        }
+        LcmEvent::Checkpoint(rig) => {
+            if !every.is_zero() && last_saved.elapsed() >= every {
+                // A checkpoint that cannot be written costs only the ability to resume.
+                if let Err(e) = checkpoint.save(rig) {
+                    bar.suspend(|| eprintln!("warning: no checkpoint saved: {e}"));
+                }
+                last_saved = Instant::now();
+            }
+        }
+    });
+    bar.finish_and_clear();
+    let (result, rig) = run?;
+    if let Some(e) = picture_error {
+        return Err(e);
+    }
+    print_cut(&result);
+    write_cut_files(&args.out, &result, &rig, started.elapsed(), &scene)?;
+    // Last: until every result is written the checkpoint can still finish the cut.
+    checkpoint.remove()?;
+    print_written(&args.out, started);
+    Ok(())
+}
+
+/// How far a cut has come, on the spinner and, when stderr is not a terminal (a cut of hours
+/// run under nohup or a batch system), as a line in the log every few minutes.
+struct CutProgress {
+    /// Simulated time of both passes (s).
+    planned_s: f64,
+    /// Simulated time when this run started (s; more than 0 for a resumed cut).
+    resumed_at_s: f64,
+    started: Instant,
+    last_line: Option<Instant>,
+}
+
+impl CutProgress {
+    /// Wall time between two log lines.
+    const LINE_EVERY: Duration = Duration::from_secs(300);
+
+    fn new(planned_s: f64, resumed_at_s: f64) -> Self {
+        Self {
+            planned_s,
+            resumed_at_s,
+            started: Instant::now(),
+            last_line: None,
+        }
+    }
+
+    /// Shows where the cut is: on the spinner at every point, in a log every `LINE_EVERY`
+    /// (a point between two lines is not even formatted).
+    fn report(&mut self, bar: &ProgressBar, pass: usize, point: &ForcePoint) {
+        if !bar.is_hidden() {
+            bar.set_message(self.line(pass, point));
+        } else if self
+            .last_line
+            .is_none_or(|at| at.elapsed() >= Self::LINE_EVERY)
+        {
+            let elapsed = wall_time(self.started.elapsed().as_secs_f64());
+            eprintln!("[{elapsed}] {}", self.line(pass, point));
+            self.last_line = Some(Instant::now());
+        }
+    }
+
+    fn line(&self, pass: usize, point: &ForcePoint) -> String {
+        let done = (point.time_s / self.planned_s).clamp(0.0, 1.0);
+        let rate = (point.time_s - self.resumed_at_s) / self.started.elapsed().as_secs_f64();
+        let left = if rate > 0.0 {
+            format!(
+                ", about {} left",
+                wall_time((self.planned_s - point.time_s).max(0.0) / rate)
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "pass {}: penetration {:.2} mm, normal force {:.1} kN/m; {:.1} % of the cut{left}",
+            pass + 1,
+            1e3 * point.penetration_m,
+            point.normal_force_n_per_m / 1e3,
+            100.0 * done
+        )
+    }
+}
+
+/// A wall time for people: `42 s`, `17 min`, `2 h 05 min`.
+fn wall_time(seconds: f64) -> String {
+    let minutes = (seconds / 60.0).round() as u64;
+    if seconds < 60.0 {
+        format!("{seconds:.0} s")
+    } else if minutes < 60 {
+        format!("{minutes} min")
+    } else {
+        format!("{} h {:02} min", minutes / 60, minutes % 60)
+    }
+}
+
+/// The pictures of the block after pass `k` (chips coloured, broken bonds marked).
+pub(crate) fn write_pass_pictures(
+    dir: &Path,
+    k: usize,
+    sim: &Simulation,
+    debris: &Debris,
+) -> Result<(), Error> {
+    let groups = picture_groups(sim.particles.len(), debris);
+    let mut first_error = None;
+    for ext in ["png", "svg"] {
+        let path = dir.join(format!("after_pass_{}.{ext}", k + 1));
+        if let Err(e) = picture::render_specimen(&path, sim, Some(&groups)) {
+            first_error.get_or_insert(e);
+        }
+    }
+    first_error.map_or(Ok(()), Err)
+}
+
+/// What `rockcut cut` writes of a finished cut besides the pictures after each pass: the
+/// force curves, the particles for ParaView, the final state (for `chips`) and, last, so that
+/// its presence means the rest is there, the result.
+pub(crate) fn write_cut_files(
+    dir: &Path,
+    result: &LcmResult,
+    rig: &CuttingRig,
+    wall_time: Duration,
+    scene: &serde_json::Value,
+) -> Result<(), Error> {
+    for (k, pass) in result.passes.iter().enumerate() {
+        write_csv(
+            &dir.join(format!("force_pass_{}.csv", k + 1)),
+            &["time_s", "penetration_m", "normal_force_n_per_m"],
+            pass.curve
+                .iter()
+                .map(|q| vec![q.time_s, q.penetration_m, q.normal_force_n_per_m]),
+        )?;
+    }
+    let curves: Vec<Vec<(f64, f64)>> = result
+        .passes
+        .iter()
+        .map(|p| {
+            p.curve
+                .iter()
+                .map(|q| (1e3 * q.penetration_m, q.normal_force_n_per_m / 1e3))
+                .collect()
+        })
+        .collect();
+    for ext in ["svg", "png"] {
+        picture::plot_curves(
+            &dir.join(format!("force_penetration.{ext}")),
+            "Normal force vs penetration",
+            "penetration (mm)",
+            "normal force (kN per m depth)",
+            &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
+        )?;
+    }
+    vtk::write_vtp(&dir.join("particles.vtp"), rig.simulation())?;
+    vtk::write_breaks_vtp(&dir.join("breaks.vtp"), rig.simulation())?;
+    let state = dir.join("final_state.bin");
+    std::fs::write(&state, rig.to_bytes()).map_err(|e| Error::io(&state, e))?;
+    let mut summary = cut_summary(result);
+    summary["wall_time_s"] = wall_time.as_secs_f64().into();
+    summary["scene"] = scene.clone();
+    write_file(&dir.join("cut.json"), &to_json(&summary))
+}
+
+/// The longest checkpoint interval accepted (minutes): a week.
+const MAX_CHECKPOINT_MIN: f64 = 10_080.0;
+
+/// Everything that decides a cut's numbers (material at its grain scale, every cut setting,
+/// seed, block), the thread count set to 0 as it changes none. `cut.json` carries it, and a
+/// checkpoint is resumed only under the same scene.
+pub(crate) fn cut_scene(
+    material: &Material,
+    params: &LcmParams,
+    seed: u64,
+    (block_width_mm, block_height_mm): (f64, f64),
+) -> serde_json::Value {
+    let mut params = params.clone();
+    params.sim.threads = 0;
+    serde_json::json!({
+        "material": material,
+        "lcm": params,
+        "seed": seed,
+        "block_width_mm": block_width_mm,
+        "block_height_mm": block_height_mm,
+    })
+}
+
+/// The dotted paths of the fields in which `saved` differs from `ours` (a leaf, or a field
+/// missing from one side).
+fn differing_fields(
+    prefix: &str,
+    ours: &serde_json::Value,
+    saved: &serde_json::Value,
+    out: &mut Vec<String>,
+) {
+    match (ours.as_object(), saved.as_object()) {
+        (Some(a), Some(b)) => {
+            for key in a.keys().chain(b.keys().filter(|k| !a.contains_key(*k))) {
+                let path = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                match (a.get(key), b.get(key)) {
+                    (Some(x), Some(y)) => differing_fields(&path, x, y, out),
+                    _ => out.push(path),
+                }
+            }
+        }
+        _ if ours != saved => out.push(prefix.to_string()),
+        _ => {}
+    }
+}
+
+/// A cut's saved state (`checkpoint.bin`, the rig's bytes) and what it was a cut of
+/// (`checkpoint.json`).
+struct Checkpoint {
+    state: PathBuf,
+    identity_path: PathBuf,
+    identity: serde_json::Value,
+}
+
+impl Checkpoint {
+    fn new(out: &Path, identity: serde_json::Value) -> Self {
+        Checkpoint {
+            state: out.join("checkpoint.bin"),
+            identity_path: out.join("checkpoint.json"),
+            identity,
+        }
+    }
+
+    /// Writes the state, then its identity, each through a temporary name; the old identity
+    /// goes first, so a stop while saving leaves either the last complete pair or a state
+    /// without identity, which `--resume` refuses.
+    fn save(&self, rig: &rockcut::rig::CuttingRig) -> Result<(), Error> {
+        if self.identity_path.exists() {
+            std::fs::remove_file(&self.identity_path)
+                .map_err(|e| Error::io(&self.identity_path, e))?;
+        }
+        for (path, bytes) in [
+            (&self.state, rig.to_bytes()),
+            (&self.identity_path, to_json(&self.identity).into_bytes()),
+        ] {
+            let mut partial = path.clone().into_os_string();
+            partial.push(".partial");
+            let partial = PathBuf::from(partial);
+            std::fs::write(&partial, bytes).map_err(|e| Error::io(&partial, e))?;
+            std::fs::rename(&partial, path).map_err(|e| Error::io(path, e))?;
+        }
+        Ok(())
+    }
+
+    /// A new cut must not overwrite, and at its end delete, a stopped cut's checkpoint.
+    fn refuse_to_overwrite(&self) -> Result<(), Error> {
+        if self.state.exists() {
+            return Err(Error::invalid(
+                "--out",
+                self.state.display(),
+                "a folder without a stopped cut's checkpoint: add --resume to go on with it, \
+                 or choose another --out (or delete checkpoint.bin) to start over",
+            ));
+        }
+        Ok(())
+    }
+
+    fn load(&self, threads: usize) -> Result<rockcut::rig::CuttingRig, Error> {
+        if !(self.state.exists() && self.identity_path.exists()) {
+            return Err(Error::invalid(
+                "--resume",
+                self.state.display(),
+                "an --out folder holding checkpoint.bin and checkpoint.json of a cut stopped \
+                 part-way (none there: a finished cut removes them)",
+            ));
+        }
+        let read = |path: &Path| std::fs::read(path).map_err(|e| Error::io(path, e));
+        let saved: serde_json::Value = serde_json::from_slice(&read(&self.identity_path)?)
+            .map_err(|e| Error::Parse {
+                what: self.identity_path.display().to_string(),
+                detail: e.to_string(),
+            })?;
+        let mut differing = Vec::new();
+        differing_fields("", &self.identity, &saved, &mut differing);
+        if !differing.is_empty() {
+            return Err(Error::invalid(
+                "--resume",
+                self.state.display(),
+                &format!(
+                    "a checkpoint of this cut; it was made with another {} (see {})",
+                    differing.join(", "),
+                    self.identity_path.display()
+                ),
+            ));
+        }
+        rockcut::rig::CuttingRig::from_bytes(&read(&self.state)?, threads)
+    }
+
+    fn remove(&self) -> Result<(), Error> {
+        for path in [&self.state, &self.identity_path] {
+            if path.exists() {
+                std::fs::remove_file(path).map_err(|e| Error::io(path, e))?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,334 @@
+//! The `sweep` command: the cut at several spacings (and seeds), and each case's files.
+
+use crate::args::{LcmArgs, checked_seeds};
+use crate::cut::{cut_scene, write_cut_files, write_pass_pictures};
+use crate::report::{cut_summary, print_cut, print_written, to_json, with_spinner, write_file};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rockcut::output::{csv::write_csv, picture};
+use rockcut::rig::CuttingRig;
+use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult};
+use rockcut::sweep::{CaseObserver, run_sweep};
+use rockcut::{Error, Material};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+#[derive(Args)]
+pub(crate) struct SweepArgs {
+    #[command(flatten)]
+    lcm: LcmArgs,
+    /// Spacings to run (mm), comma-separated. Default: the paper's Table 2 for p = 4 mm.
+    #[arg(long, value_delimiter = ',', default_value = "30,40,50,63.5")]
+    spacings_mm: Vec<f64>,
+    /// Run the sweep on the blocks of several seeds (comma-separated, at most 32; replaces
+    /// --seed) and take the optimum of the mean specific energy per spacing (`seeds.json`).
+    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
+    seeds: Vec<u64>,
+    /// Output folder.
+    #[arg(long, default_value = "results/sweep")]
+    out: PathBuf,
+}
+
+/// A sweep's cases, every one checked before a block is built (which can take a while).
+struct SweepPlan {
+    /// The scene of the first spacing; each case is it at its own spacing, on one thread
+    /// (`sweep_cases`).
+    base: LcmParams,
+    spacings: Vec<f64>,
+    cases: Vec<LcmParams>,
+    /// Each case's results folder, named by its spacing.
+    folders: Vec<String>,
+}
+
+impl SweepPlan {
+    fn new(args: &SweepArgs) -> Result<Self, Error> {
+        let folders = case_folders(&args.spacings_mm)?;
+        let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
+        let base = args.lcm.params(spacings.first().copied().unwrap_or(0.04));
+        base.sim.validate()?; // the worker count; sweep_cases checks each case's own
+        let cases = rockcut::sweep::sweep_cases(
+            &base,
+            &spacings,
+            args.lcm.block_width_mm * 1e-3,
+            args.lcm.block_height_mm * 1e-3,
+        )?;
+        Ok(SweepPlan {
+            base,
+            spacings,
+            cases,
+            folders,
+        })
+    }
+}
+
+/// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
+fn run_seeded_sweeps(args: &SweepArgs, seeds: &[u64], plan: &SweepPlan) -> Result<(), Error> {
+    let material = args.lcm.material()?;
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let started = Instant::now();
+    let mut sweeps = Vec::new();
+    let mut case_files = Vec::new();
+    for &seed in seeds {
+        let block = args.lcm.block_of_seed(&material, seed)?;
+        let files = CaseFiles::new(
+            &args.out.join(format!("seed-{seed}")),
+            plan.folders.clone(),
+            case_scenes(&material, &plan.cases, seed, args.lcm.block_mm()),
+            None,
+        )?;
+        let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
+            run_sweep(
+                &material,
+                &block,
+                &plan.base,
+                &plan.spacings,
+                args.lcm.threads(),
+                &files,
+            )
+        })?;
+        case_files.push(files);
+        println!("seed {seed} ({} disks):", block.len());
+        for r in &sweep.cases {
+            print_cut(r);
+        }
+        sweeps.push(sweep);
+    }
+    let means = rockcut::sweep::mean_over_seeds(&sweeps);
+    println!("mean over {} seeds:", args.seeds.len());
+    for m in &means {
+        println!(
+            "  s/p {:5.2}: {} ({} of {} seeds formed a main chip)",
+            m.s_over_p,
+            m.mean_specific_energy_j_per_m3
+                .map_or("no main chip".into(), |e| format!("{e:.3e} J/m³")),
+            m.chipped,
+            m.seeds
+        );
+    }
+    let optimum = rockcut::sweep::optimum_of_means(&means);
+    match &optimum {
+        Some(o) => println!("optimum s/p of the means {:.2} ({})", o.s_over_p, o.method),
+        None => println!("no case formed a main chip: no optimum"),
+    }
+    let summary = serde_json::json!({
+        "seeds": args.seeds,
+        "mean": means,
+        "optimum": optimum,
+        "per_seed": sweeps.iter().map(|s| s.cases.iter().map(cut_summary).collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+    });
+    write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
+    print_written(&args.out, started);
+    case_files.into_iter().try_for_each(CaseFiles::all_written)
+}
+
+pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
+    let plan = SweepPlan::new(args)?;
+    if !args.seeds.is_empty() {
+        let seeds = checked_seeds(&args.seeds)?;
+        return run_seeded_sweeps(args, &seeds, &plan);
+    }
+    let SweepPlan {
+        base,
+        spacings,
+        cases,
+        folders,
+    } = plan;
+    let material = args.lcm.material()?;
+    let block = args.lcm.block(&material)?;
+    let started = Instant::now();
+    let bar = ProgressBar::new(spacings.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} cases [{elapsed_precise}] {msg}")
+            .expect("valid template"),
+    );
+    bar.enable_steady_tick(Duration::from_millis(200));
+    let scenes = case_scenes(&material, &cases, args.lcm.run.seed, args.lcm.block_mm());
+    let files = CaseFiles::new(&args.out, folders, scenes, Some(&bar))?;
+    let sweep = run_sweep(
+        &material,
+        &block,
+        &base,
+        &spacings,
+        args.lcm.threads(),
+        &files,
+    );
+    bar.finish_and_clear();
+    let sweep = sweep?;
+    println!(
+        "p = {:.1} mm, {} disks, loading-rate scale {}",
+        1e3 * sweep.penetration_m,
+        block.len(),
+        args.lcm.rate_scale
+    );
+    for r in &sweep.cases {
+        print_cut(r);
+    }
+    match &sweep.optimum {
+        Some(o) => println!(
+            "optimum s/p {:.2} ({}; best case s/p {:.2} at {:.3e} J/m³)",
+            o.s_over_p, o.method, o.best_s_over_p, o.best_specific_energy_j_per_m3
+        ),
+        None => println!("no case formed a main chip: no optimum"),
+    }
+    let summary = serde_json::json!({
+        "material": material,
+        "penetration_m": sweep.penetration_m,
+        "optimum": sweep.optimum,
+        "cases": sweep.cases.iter().map(cut_summary).collect::<Vec<_>>(),
+    });
+    write_file(&args.out.join("sweep.json"), &to_json(&summary))?;
+    write_csv(
+        &args.out.join("sweep.csv"),
+        &[
+            "spacing_m",
+            "s_over_p",
+            "total_work_j_per_m",
+            "chip_area_m2",
+            "specific_energy_j_per_m3",
+            "main_chip",
+        ],
+        sweep.cases.iter().map(|r| {
+            vec![
+                r.spacing_m,
+                r.s_over_p,
+                r.total_work_j_per_m,
+                r.chip_area_m2,
+                r.specific_energy_j_per_m3.unwrap_or(f64::NAN),
+                f64::from(u8::from(r.chipping == Chipping::MainChip)),
+            ]
+        }),
+    )?;
+    let points: Vec<(f64, f64)> = sweep
+        .cases
+        .iter()
+        .filter_map(|r| r.specific_energy_j_per_m3.map(|e| (r.s_over_p, e / 1e6)))
+        .collect();
+    for ext in ["svg", "png"] {
+        picture::plot_curves(
+            &args.out.join(format!("specific_energy.{ext}")),
+            "Specific energy vs s/p",
+            "s/p",
+            "specific energy (MJ/m³)",
+            &[("cases with a main chip", &points)],
+        )?;
+    }
+    print_written(&args.out, started);
+    files.all_written()
+}
+
+/// A sweep's files: each case writes what `rockcut cut` writes into its own folder (`s40mm/`
+/// under the sweep's), so `rockcut chips --cut-dir` can count any case again. A case whose
+/// files cannot be written does not stop the others or the sweep's summary: its error is
+/// kept and reported after the summary is written.
+struct CaseFiles<'a> {
+    dirs: Vec<PathBuf>,
+    /// Each case's `cut_scene`, for its `cut.json`.
+    scenes: Vec<serde_json::Value>,
+    bar: Option<&'a ProgressBar>,
+    errors: Mutex<Vec<(usize, Error)>>,
+}
+
+impl<'a> CaseFiles<'a> {
+    /// Creates the case folders under `out` (`folders`: their names, from `case_folders`),
+    /// each without the `cut.json` of an earlier run (that file, written last, marks a
+    /// complete folder).
+    fn new(
+        out: &Path,
+        folders: Vec<String>,
+        scenes: Vec<serde_json::Value>,
+        bar: Option<&'a ProgressBar>,
+    ) -> Result<Self, Error> {
+        let dirs: Vec<PathBuf> = folders.into_iter().map(|f| out.join(f)).collect();
+        for dir in &dirs {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            let stale = dir.join("cut.json");
+            if let Err(e) = std::fs::remove_file(&stale) {
+                if e.kind() != std::io::ErrorKind::NotFound {
+                    return Err(Error::io(&stale, e));
+                }
+            }
+        }
+        Ok(Self {
+            dirs,
+            scenes,
+            bar,
+            errors: Mutex::new(Vec::new()),
+        })
+    }
+
+    fn keep(&self, case: usize, e: Error) {
+        let mut errors = self.errors.lock().unwrap_or_else(|e| e.into_inner());
+        errors.push((case, e));
+    }
+
+    /// Every case's files were written, or an error naming each folder that is incomplete.
+    fn all_written(self) -> Result<(), Error> {
+        let mut errors = self.errors.into_inner().unwrap_or_else(|e| e.into_inner());
+        if errors.is_empty() {
+            return Ok(());
+        }
+        errors.sort_by_key(|(case, _)| *case);
+        let list: Vec<String> = errors
+            .iter()
+            .map(|(case, e)| format!("{}: {e}", self.dirs[*case].display()))
+            .collect();
+        Err(Error::NoResult(format!(
+            "the sweep ran, but some case files could not be written:\n  {}",
+            list.join("\n  ")
+        )))
+    }
+}
+
+/// The `cut_scene` of each of a sweep's cases on the block of `seed`.
+fn case_scenes(
+    material: &Material,
+    cases: &[LcmParams],
+    seed: u64,
+    block_mm: (f64, f64),
+) -> Vec<serde_json::Value> {
+    cases
+        .iter()
+        .map(|c| cut_scene(material, c, seed, block_mm))
+        .collect()
+}
+
+/// The folder name of each sweep case (`s40mm`), refusing a spacing given twice (its folder
+/// would be shared).
+fn case_folders(spacings_mm: &[f64]) -> Result<Vec<String>, Error> {
+    let mut folders: Vec<String> = Vec::new();
+    for s in spacings_mm {
+        let folder = format!("s{s}mm");
+        if folders.contains(&folder) {
+            return Err(Error::invalid(
+                "--spacings-mm",
+                format!("{s} twice"),
+                "each spacing once",
+            ));
+        }
+        folders.push(folder);
+    }
+    Ok(folders)
+}
+
+impl CaseObserver for CaseFiles<'_> {
+    fn event(&self, case: usize, event: LcmEvent) {
+        if let LcmEvent::PassDone(k, sim, debris) = event {
+            if let Err(e) = write_pass_pictures(&self.dirs[case], k, sim, debris) {
+                self.keep(case, e);
+            }
+        }
+    }
+
+    fn finished(&self, case: usize, result: &LcmResult, rig: &CuttingRig, wall_time: Duration) {
+        let scene = &self.scenes[case];
+        if let Err(e) = write_cut_files(&self.dirs[case], result, rig, wall_time, scene) {
+            self.keep(case, e);
+        }
+        if let Some(bar) = self.bar {
+            bar.inc(1);
+            bar.set_message(format!("s/p {:.1} done", result.s_over_p));
+        }
+    }
+}
