@@ -26,6 +26,7 @@ pub mod error;
 mod ffi_ptr;
 /// cbindgen:ignore
 pub mod fmi2;
+pub mod governing;
 pub mod material;
 pub mod math;
 pub mod neighbor;

@@ -240,11 +240,14 @@ fn a_cutter_setting_out_of_range_is_refused_before_anything_runs() {
     let dir = scratch("cutter");
     let out = dir.join("out");
     // The library's message names the field and the value (clap's own errors name the flag).
+    // A negative value is a value, not a flag (`allow_negative_numbers`).
     for (command, flag, value, expected) in [
         ("cut", "--damping", "1", "`damping`: 1"),
         ("cut", "--flank-angle-deg", "85", "`flank_angle_deg`: 85"),
         ("cut", "--tool-friction", "-0.5", "`tool_friction`: -0.5"),
         ("cut", "--edge-radius-mm", "7", "`edge_radius_m`: 0.007"),
+        ("cut", "--penetration-mm", "-1", "`penetration_m`: -0.001"),
+        ("cut", "--tip-width-mm", "-8", "`tip_width_m`: -0.008"),
         ("sweep", "--damping", "1", "`damping`: 1"),
         ("sweep", "--threads", "0", "`threads`: 0"),
         ("sweep", "--seeds", "2,2", "`--seeds`"),
@@ -256,7 +259,7 @@ fn a_cutter_setting_out_of_range_is_refused_before_anything_runs() {
         };
         let result = coarse(command, &dir)
             .args(fits)
-            .arg(format!("{flag}={value}"))
+            .args([flag, value])
             .arg("--out")
             .arg(&out)
             .output()

@@ -342,6 +342,11 @@ fn bad_scene_values_are_rejected_before_running() {
             "edge_radius_m",
         );
     }
+    // A block given by size (the command line's) is checked before the passes are placed in it.
+    for (width, height, field) in [(-0.2, 0.07, "block_width_m"), (0.2, 0.0, "block_height_m")] {
+        let e = params(1).validate(width, height).unwrap_err().to_string();
+        assert!(e.contains(field) && e.contains("1 mm to 10 m"), "{e}");
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! bonds, the chips and the specific energy.
 
 use super::cutter::{Pass, Profile, Section};
+use super::description::BLOCK_SIZE_M;
 use super::{RunSummary, check_steps};
 use crate::chips::Debris;
 use crate::chips::MainChipRule;
@@ -111,6 +112,8 @@ impl LcmParams {
 
     /// Checks the scene against the block before anything runs.
     pub fn validate(&self, block_width_m: Real, block_height_m: Real) -> Result<()> {
+        BLOCK_SIZE_M.check("block_width_m", block_width_m)?;
+        BLOCK_SIZE_M.check("block_height_m", block_height_m)?;
         self.pass().validate()?; // the penetration (10 µm to 1 m), rate and profile
         if self.penetration_m > 0.5 * block_height_m {
             return Err(Error::invalid(

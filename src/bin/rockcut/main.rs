@@ -1,11 +1,13 @@
 //! The `rockcut` command line: cut a block with two disc-cutter passes (`cut`), sweep the
 //! spacing for the s/p of minimum specific energy (`sweep`, the main job), re-count a finished
-//! cut's chips (`chips`); calibrate and check synthetic rocks, generate specimens.
+//! cut's chips (`chips`); calibrate and check synthetic rocks, generate specimens; predict the
+//! optimum s/p of a rock and fit the governing equation (`predict`, `fit`).
 
 mod args;
 mod calibrate;
 mod chips;
 mod cut;
+mod governing;
 mod report;
 mod sweep;
 
@@ -13,6 +15,7 @@ use calibrate::{CalibrateArgs, CheckArgs, GenerateArgs, run_calibrate, run_check
 use chips::{ChipsArgs, run_chips};
 use clap::{Parser, Subcommand};
 use cut::{CutArgs, run_cut};
+use governing::{FitArgs, PredictArgs, run_fit, run_predict};
 use std::process::ExitCode;
 use sweep::{SweepArgs, run_sweep_command};
 
@@ -31,24 +34,40 @@ struct Cli {
     command: Command,
 }
 
+/// Every command takes negative numbers as values, so that `--penetration-mm -1` reaches the
+/// check that names the field and its range instead of failing as an unknown argument.
 #[derive(Subcommand)]
 enum Command {
     /// Measure a material's macro properties (UCS: σc, E, ν; BTS: σt; energy-balance K_IC)
     /// at the paper's specimen sizes and compare them with Table 1 of the paper.
+    #[command(allow_negative_numbers = true)]
     Check(CheckArgs),
     /// Search micro properties (Ec, kn/ks, Tn, Ts) for target macro properties and write the
     /// calibrated material file.
+    #[command(allow_negative_numbers = true)]
     Calibrate(CalibrateArgs),
     /// Generate a bonded specimen by radius expansion and save it (JSON).
+    #[command(allow_negative_numbers = true)]
     Generate(GenerateArgs),
     /// Cut a rock block with two sequential disc-cutter passes at one spacing (the numerical
     /// linear cutting machine): forces, work, chips, specific energy, pictures.
+    #[command(allow_negative_numbers = true)]
     Cut(CutArgs),
     /// Run the cut at several spacings in parallel and find the s/p of minimum specific energy.
+    #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
     /// Re-count the chips of a finished cut (a `cut` output folder) under other chip criteria,
     /// from its saved final state, without cutting again.
+    #[command(allow_negative_numbers = true)]
     Chips(ChipsArgs),
+    /// The optimum s/p of a rock from its σc, E and G_IC (or K_IC) and the tip width, by the
+    /// paper's governing equation s/p = c σc² t / (E G_IC).
+    #[command(allow_negative_numbers = true)]
+    Predict(PredictArgs),
+    /// Fit the coefficient c of the governing equation over a table of cases (e.g. the paper's
+    /// Table 4), by every common estimator.
+    #[command(allow_negative_numbers = true)]
+    Fit(FitArgs),
 }
 
 fn main() -> ExitCode {
@@ -60,6 +79,8 @@ fn main() -> ExitCode {
         Command::Cut(args) => run_cut(&args),
         Command::Sweep(args) => run_sweep_command(&args),
         Command::Chips(args) => run_chips(&args),
+        Command::Predict(args) => run_predict(&args),
+        Command::Fit(args) => run_fit(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
