@@ -182,7 +182,7 @@ pub const CASE_COLUMNS: &str = "rock (optional), sigma_c_MPa, E_GPa, G_IC_N_per_
 
 /// The cases of a CSV table with a header row (lines starting with `#` are comments), such as
 /// the paper's Table 4 as transcribed. `tip_width_m` serves the rows without a `tip_width_mm`;
-/// a row with neither is refused, as is a value that is not a positive number, each error
+/// a row with neither is refused, as is a value that is not a positive normal number, each error
 /// naming the row and the column.
 pub fn cases_from_csv(text: &str, tip_width_m: Option<Real>) -> Result<Vec<OptimumCase>> {
     let mut reader = csv::ReaderBuilder::new()
@@ -198,13 +198,7 @@ pub fn cases_from_csv(text: &str, tip_width_m: Option<Real>) -> Result<Vec<Optim
         let row = row.map_err(parse_error)?;
         let name = row.rock.clone().unwrap_or_else(|| format!("row {}", i + 1));
         let field = |column: &str| format!("{name}: {column}");
-        let positive = |column: &str, v: Real| -> Result<Real> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(Error::invalid(&field(column), v, "a positive number"))
-            }
-        };
+        let positive = |column: &str, v: Real| check_positive(&field(column), v).map(|()| v);
         let e_pa = positive("E_GPa", row.youngs_modulus_gpa)? * 1e9;
         let g_ic = match (row.g_ic_n_per_m, row.k_ic_mpa_sqrt_m) {
             (Some(g), _) => positive("G_IC_N_per_m", g)?,

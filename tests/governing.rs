@@ -94,6 +94,11 @@ fn bad_rows_are_refused_by_row_and_column() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("sigma_c_MPa"), "a missing column is named: {e}");
+    let e = err("granite,174,42.6,1e-310,10\n", Some(0.01));
+    assert!(
+        e.contains("granite: G_IC_N_per_m") && e.contains("normal"),
+        "a subnormal: {e}"
+    );
     let e = err(",174,42.6,49.56,0\n", Some(0.01));
     assert!(e.contains("row 1: optimum_s_over_p"), "{e}");
     let one = cases_from_csv(&format!("{header}granite,174,42.6,49.56,10\n"), Some(0.01)).unwrap();
