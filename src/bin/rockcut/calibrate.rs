@@ -2,8 +2,8 @@
 
 use crate::args::{RunArgs, all_cores, checked_seeds};
 use crate::report::{
-    print_written, refuse_overwrite, spinner, to_json, with_spinner, without_curves, write_file,
-    write_new,
+    plot_svg_and_png, print_written, refuse_overwrite, spinner, to_json, with_spinner,
+    without_curves, write_file, write_new,
 };
 use clap::Args;
 use rockcut::calibrate::{
@@ -656,21 +656,24 @@ fn write_check_outputs(
         .iter()
         .map(|q| (1e3 * q.displacement_m, q.indirect_tensile_stress_pa / 1e6))
         .collect();
-    for ext in ["svg", "png"] {
-        picture::plot_curves(
-            &out.join(format!("ucs_stress_strain.{ext}")),
-            "UCS: axial stress vs strain",
+    plot_svg_and_png(
+        out,
+        "ucs_stress_strain",
+        "UCS: axial stress vs strain",
+        (
             "strain (%) — axial right, lateral left",
             "axial stress (MPa)",
-            &[("axial", &ucs_points), ("lateral", &lateral_points)],
-        )?;
-        picture::plot_curves(
-            &out.join(format!("bts_force.{ext}")),
-            "BTS: 2F/(πDL) vs jaw approach",
-            "jaw approach (mm)",
-            "indirect tensile stress (MPa)",
-            &[("BTS", &bts_points)],
-        )?;
+        ),
+        &[("axial", &ucs_points), ("lateral", &lateral_points)],
+    )?;
+    plot_svg_and_png(
+        out,
+        "bts_force",
+        "BTS: 2F/(πDL) vs jaw approach",
+        ("jaw approach (mm)", "indirect tensile stress (MPa)"),
+        &[("BTS", &bts_points)],
+    )?;
+    for ext in ["svg", "png"] {
         picture::render_specimen(
             &out.join(format!("ucs_broken.{ext}")),
             &measurement.ucs_sim,
@@ -723,14 +726,14 @@ fn write_dcb_outputs(
         .iter()
         .map(|q| (1e3 * q.opening_m, q.force_n_per_m / 1e3))
         .collect();
+    plot_svg_and_png(
+        out,
+        "dcb_force",
+        "DCB: wall force vs opening",
+        ("opening (mm)", "force (kN/m)"),
+        &[("DCB", &points)],
+    )?;
     for ext in ["svg", "png"] {
-        picture::plot_curves(
-            &out.join(format!("dcb_force.{ext}")),
-            "DCB: wall force vs opening",
-            "opening (mm)",
-            "force (kN/m)",
-            &[("DCB", &points)],
-        )?;
         picture::render_specimen(&out.join(format!("dcb_broken.{ext}")), sim, None)?;
     }
     vtk::write_vtp(&out.join("dcb_particles.vtp"), sim)?;

@@ -1,7 +1,9 @@
 //! The `cut` command: one two-pass cut, its progress, checkpoints and files.
 
 use crate::args::LcmArgs;
-use crate::report::{cut_summary, print_cut, print_written, spinner, to_json, write_file};
+use crate::report::{
+    cut_summary, plot_svg_and_png, print_cut, print_written, spinner, to_json, write_file,
+};
 use clap::Args;
 use indicatif::ProgressBar;
 use rockcut::chips::Debris;
@@ -232,15 +234,13 @@ pub(crate) fn write_cut_files(
                 .collect()
         })
         .collect();
-    for ext in ["svg", "png"] {
-        picture::plot_curves(
-            &dir.join(format!("force_penetration.{ext}")),
-            "Normal force vs penetration",
-            "penetration (mm)",
-            "normal force (kN per m depth)",
-            &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
-        )?;
-    }
+    plot_svg_and_png(
+        dir,
+        "force_penetration",
+        "Normal force vs penetration",
+        ("penetration (mm)", "normal force (kN per m depth)"),
+        &[("pass 1", &curves[0]), ("pass 2", &curves[1])],
+    )?;
     vtk::write_vtp(&dir.join("particles.vtp"), rig.simulation())?;
     vtk::write_breaks_vtp(&dir.join("breaks.vtp"), rig.simulation())?;
     let state = dir.join("final_state.bin");

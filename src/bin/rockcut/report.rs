@@ -2,9 +2,26 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rockcut::Error;
+use rockcut::output::picture;
 use rockcut::scene::lcm::LcmResult;
 use std::path::Path;
 use std::time::{Duration, Instant};
+
+/// Plots `series` into `dir` twice: `{stem}.svg` with its labels and `{stem}.png` without
+/// text (PNG output needs no fonts).
+pub(crate) fn plot_svg_and_png(
+    dir: &Path,
+    stem: &str,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    series: &[(&str, &[(f64, f64)])],
+) -> Result<(), Error> {
+    for ext in ["svg", "png"] {
+        let path = dir.join(format!("{stem}.{ext}"));
+        picture::plot_curves(&path, title, x_label, y_label, series)?;
+    }
+    Ok(())
+}
 
 /// "1 bond", "3 bonds".
 pub(crate) fn bonds(n: usize) -> String {

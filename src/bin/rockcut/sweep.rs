@@ -2,10 +2,12 @@
 
 use crate::args::{LcmArgs, checked_seeds};
 use crate::cut::{cut_scene, write_cut_files, write_pass_pictures};
-use crate::report::{cut_summary, print_cut, print_written, to_json, with_spinner, write_file};
+use crate::report::{
+    cut_summary, plot_svg_and_png, print_cut, print_written, to_json, with_spinner, write_file,
+};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use rockcut::output::{csv::write_csv, picture};
+use rockcut::output::csv::write_csv;
 use rockcut::rig::CuttingRig;
 use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult};
 use rockcut::sweep::{CaseObserver, run_sweep};
@@ -205,15 +207,13 @@ pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         .iter()
         .filter_map(|r| r.specific_energy_j_per_m3.map(|e| (r.s_over_p, e / 1e6)))
         .collect();
-    for ext in ["svg", "png"] {
-        picture::plot_curves(
-            &args.out.join(format!("specific_energy.{ext}")),
-            "Specific energy vs s/p",
-            "s/p",
-            "specific energy (MJ/m³)",
-            &[("cases with a main chip", &points)],
-        )?;
-    }
+    plot_svg_and_png(
+        &args.out,
+        "specific_energy",
+        "Specific energy vs s/p",
+        ("s/p", "specific energy (MJ/m³)"),
+        &[("cases with a main chip", &points)],
+    )?;
     print_written(&args.out, started);
     files.all_written()
 }
