@@ -4,28 +4,52 @@ finished cuts' cut.json files, so that the table is computed, not copied by hand
 
     benches/table2_rows.py docs/table2-r1-g2/sensitivity/g1-edge1-p*.json
 
-Each file is one `rockcut cut` case; its penetration and spacing pick the paper's row. Cases
+Each file is one `rockcut cut` case; its penetration and spacing pick the paper's row, read
+from tests/data/table2_multi_indentation.csv (the reference transcription). Cases
 the paper's table does not have are skipped with a note. Standard library only.
 """
+import csv
 import json
+import os
 import sys
 
-# Table 2 of the paper (../shared/reference/table2_multi_indentation.csv): (p mm, s mm) ->
-# (total energy J/m, chip area m², specific energy J/m³); None: "minor isolated chipping".
-PAPER = {
-    (4.0, 30.0): (1704, 9.17e-5, 1.86e7),
-    (4.0, 40.0): (1704, 1.14e-4, 1.50e7),
-    (4.0, 50.0): (1988, 1.19e-4, 1.66e7),
-    (4.0, 63.5): (1953, None, None),
-    (5.0, 40.0): (1736, 7.35e-5, 2.36e7),
-    (5.0, 50.0): (1678, 9.53e-5, 1.76e7),
-    (5.0, 55.0): (1905, 9.72e-5, 1.96e7),
-    (5.0, 61.0): (1922, None, None),
-}
+TABLE_2 = os.path.join(os.path.dirname(__file__), "..", "tests", "data",
+                       "table2_multi_indentation.csv")
+
+
+def paper_table():
+    """Table 2 of the paper as transcribed (tests/data, a copy of
+    ../shared/reference/table2_multi_indentation.csv): (p mm, s mm) -> (total energy J/m,
+    chip area m², specific energy J/m³), chip and energy None for "minor isolated chipping"."""
+    with open(TABLE_2) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return {
+            (float(r["penetration_mm"]), 10 * float(r["spacing_cm"])): (
+                float(r["total_energy_Nm"]),
+                float(r["chip_area_m2"]) if r["chip_area_m2"] else None,
+                float(r["specific_energy_Nm_per_m2"]) if r["specific_energy_Nm_per_m2"] else None,
+            )
+            for r in rows
+        }
+
+
+PAPER_ROWS = paper_table()
+# The table prints spacings to 1 mm (6.4 cm for the issue's 63.5 mm): a case takes the row of
+# its penetration whose spacing is within this.
+SPACING_TOLERANCE_MM = 0.6
+
+
+def paper_row(case):
+    """The paper's (work, chip, SE) for the case's penetration and spacing, or None."""
+    p_mm, s_mm = key(case)
+    for (p, s), values in PAPER_ROWS.items():
+        if p == p_mm and abs(s - s_mm) <= SPACING_TOLERANCE_MM:
+            return values
+    return None
 
 
 def key(case):
-    """The case's (p mm, s mm), the key of its row in PAPER."""
+    """The case's (p mm, s mm)."""
     return round(1e3 * case["penetration_m"], 1), round(1e3 * case["spacing_m"], 1)
 
 
@@ -41,7 +65,7 @@ def grouped(x):
 
 def row(case):
     p_mm, s_mm = key(case)
-    paper_work, paper_chip, paper_se = PAPER[(p_mm, s_mm)]
+    paper_work, paper_chip, paper_se = paper_row(case)
     paper = f"{grouped(paper_work)}, " + (
         f"{sci(paper_chip)}, {sci(paper_se)}" if paper_chip else "groove"
     )
@@ -84,8 +108,8 @@ def criteria(cases):
                 continue
             best = min(chipped, key=lambda c: c["total_work_j_per_m"] / c[area])
             within = all(
-                0.5 <= c["total_work_j_per_m"] / c[area] / PAPER[key(c)][2] <= 2.0
-                for c in chipped if PAPER[key(c)][2])
+                0.5 <= c["total_work_j_per_m"] / c[area] / paper_row(c)[2] <= 2.0
+                for c in chipped if paper_row(c)[2])
             lines.append(
                 f"p {p:g} mm, {name}: minimum at s/p {best['s_over_p']:.1f} "
                 f"({'in' if 8 <= best['s_over_p'] <= 12 else 'outside'} 8–12); "
@@ -103,7 +127,7 @@ def main(paths):
         with open(path) as f:
             case = json.load(f)
         p_mm, s_mm = key(case)
-        if (p_mm, s_mm) not in PAPER:
+        if paper_row(case) is None:
             print(f"skipped {path}: p {p_mm} mm, s {s_mm} mm is not in Table 2",
                   file=sys.stderr)
             continue
