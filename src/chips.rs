@@ -292,6 +292,17 @@ pub fn hinged_slab(
     }
 }
 
+/// The bonds of `intact_bonds` that join one of `chip`'s particles to one outside it: where a
+/// hinged slab is held (as many as its `neck_bonds`), none for a loose chip.
+pub fn neck_bonds(chip: &Chip, intact_bonds: &[(u32, u32)]) -> Vec<(u32, u32)> {
+    let inside = |k: u32| chip.particles.binary_search(&k).is_ok();
+    intact_bonds
+        .iter()
+        .copied()
+        .filter(|&(i, j)| inside(i) != inside(j))
+        .collect()
+}
+
 /// Particles that have lost more than `fraction` of their bonds: the crushed zone under a
 /// cutter and the faces of cracks. A chip criterion that ignores bonds touching them treats a
 /// slab held only through crushed material as detached (`docs/reproduction.md`).
@@ -409,6 +420,7 @@ mod tests {
         let slab = hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 2).unwrap();
         assert_eq!(slab.particles, (0..8).collect::<Vec<u32>>());
         assert_eq!(slab.neck_bonds, 2);
+        assert_eq!(neck_bonds(&slab, &bonds), vec![(4, 8), (5, 9)]);
         assert!((slab.area_m2 - 8.0 * PI * 0.25).abs() < 1e-12);
         assert!((slab.centroid - Vec2::new(1.5, 1.5)).norm() < 1e-12);
         // One bond fewer allowed than hold it: still part of the block.
@@ -422,20 +434,18 @@ mod tests {
             hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 2),
             None
         );
-        assert_eq!(
-            hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 3).map(|c| c.neck_bonds),
-            Some(3)
-        );
+        let wider = hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 3).unwrap();
+        assert_eq!(wider.neck_bonds, 3);
+        assert_eq!(neck_bonds(&wider, &bonds), vec![(4, 8), (5, 9), (6, 10)]);
         // Seeds in the base are never a slab; a loose slab has a neck of 0.
         assert_eq!(
             hinged_slab(&positions, &radii, &bonds, &anchored, &[9], 8),
             None
         );
         bonds.retain(|&(i, j)| !(i < 8 && j >= 8));
-        assert_eq!(
-            hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 2).map(|c| c.neck_bonds),
-            Some(0)
-        );
+        let loose = hinged_slab(&positions, &radii, &bonds, &anchored, &seeds, 2).unwrap();
+        assert_eq!(loose.neck_bonds, 0);
+        assert!(neck_bonds(&loose, &bonds).is_empty());
     }
 
     #[test]

@@ -6,6 +6,7 @@
 use crate::blob;
 use crate::chips::{
     Chip, Debris, MainChipRule, attached_particles, damaged_particles, find_debris, hinged_slab,
+    neck_bonds,
 };
 use crate::contact::BondState;
 use crate::error::{Error, Result, check_range};
@@ -859,6 +860,17 @@ fn ridge_slab(
         })
         .collect();
     hinged_slab(&p.pos, &p.radius, bonds, anchored, &seeds, max_neck_bonds)
+}
+
+/// Where `chip` is still held to the rest of `sim`: the midpoint of each of its
+/// [`neck_bonds`], so one point per bond of a hinged slab's neck and none for a loose chip.
+pub fn neck_points(sim: &Simulation, chip: &Chip) -> Vec<Vec2> {
+    let bonds: Vec<(u32, u32)> = intact_bonds(sim).collect();
+    let pos = &sim.particles.pos;
+    neck_bonds(chip, &bonds)
+        .into_iter()
+        .map(|(i, j)| 0.5 * (pos[i as usize] + pos[j as usize]))
+        .collect()
 }
 
 /// The particle pairs still held by a bond.

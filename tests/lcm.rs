@@ -368,6 +368,10 @@ fn hinged_slabs_add_to_the_chips_without_counting_any_particle_twice() {
             seen[*p as usize] = true;
         }
         assert!(debris.chips.iter().all(|c| c.neck_bonds <= neck));
+        // What holds each chip is its neck: no intact bond leaves a loose one.
+        for chip in &debris.chips {
+            assert_eq!(rockcut::rig::neck_points(sim, chip).len(), chip.neck_bonds);
+        }
         // A looser limit never counts less.
         assert!(debris.chip_area_m2() >= previous, "neck {neck}");
         previous = debris.chip_area_m2();

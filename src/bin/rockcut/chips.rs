@@ -103,6 +103,32 @@ pub(crate) fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
                 work / area
             )),
         );
+        if let Some(chip) = main.filter(|c| c.neck_bonds > 0) {
+            println!("    held at {}", neck_places(&sim, chip, &xs));
+        }
     }
     Ok(())
+}
+
+/// A hinged slab's neck bonds as places a reader can find in the picture: millimetres from the
+/// nearest pass (negative on its left) and below the block's top (y = 0).
+fn neck_places(sim: &rockcut::Simulation, chip: &rockcut::chips::Chip, xs: &[f64]) -> String {
+    let mut points = rockcut::rig::neck_points(sim, chip);
+    points.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let places: Vec<String> = points
+        .iter()
+        .map(|q| {
+            let (k, x) = xs
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (q.x - a.1).abs().total_cmp(&(q.x - b.1).abs()))
+                .map_or((0, f64::NAN), |(k, &x)| (k + 1, x));
+            format!(
+                "{:+.1} mm from pass {k}, {:.1} mm deep",
+                1e3 * (q.x - x),
+                -1e3 * q.y
+            )
+        })
+        .collect();
+    places.join("; ")
 }
