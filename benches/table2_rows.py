@@ -117,7 +117,7 @@ def criteria(cases):
         widest = row_cases[-1]
         lines.append(f"p {p:g} mm: widest spacing s/p {widest['s_over_p']:.1f} "
                      f"{'a groove' if not widest['main_chip_area_m2'] else 'a main chip'} "
-                     f"({len(row_cases)} of 4 spacings run)")
+                     f"({len({key(c) for c in row_cases})} of 4 spacings run)")
     return lines
 
 
