@@ -2,7 +2,7 @@
 """The rows of docs/reproduction.md's Table 2 comparison, and the issue's three criteria, from
 finished cuts' cut.json files, so that the table is computed, not copied by hand.
 
-    benches/table2_rows.py docs/table2-r1-g2/sensitivity/g1-edge1-p*.json
+    benches/table2_rows.py docs/table2-r1-g1/edge1-p*.json
 
 Each file is one `rockcut cut` case; its penetration and spacing pick the paper's row, read
 from tests/data/table2_multi_indentation.csv (the reference transcription). Cases
