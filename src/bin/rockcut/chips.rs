@@ -104,7 +104,7 @@ pub(crate) fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
             )),
         );
         if let Some(chip) = main.filter(|c| c.neck_bonds > 0) {
-            let held_at = neck_places(&rockcut::rig::neck_points(&sim, chip), &xs);
+            let held_at = neck_places(rockcut::rig::neck_points(&sim, chip), &xs);
             println!("    held at {held_at}");
         }
     }
@@ -113,8 +113,7 @@ pub(crate) fn run_chips(args: &ChipsArgs) -> Result<(), Error> {
 
 /// A hinged slab's neck bonds as places a reader can find in the picture: millimetres from the
 /// nearest pass (negative on its left) and below the block's top (y = 0).
-fn neck_places(points: &[rockcut::math::Vec2], xs: &[f64]) -> String {
-    let mut points = points.to_vec();
+fn neck_places(mut points: Vec<rockcut::math::Vec2>, xs: &[f64]) -> String {
     points.sort_by(|a, b| a.x.total_cmp(&b.x));
     let places: Vec<String> = points
         .iter()
@@ -142,9 +141,9 @@ mod tests {
     #[test]
     fn neck_bonds_are_placed_from_the_nearest_pass_left_to_right() {
         let passes = [0.05, 0.09];
-        let bonds = [Vec2::new(0.082, -0.0135), Vec2::new(0.0533, -0.004)];
+        let bonds = vec![Vec2::new(0.082, -0.0135), Vec2::new(0.0533, -0.004)];
         assert_eq!(
-            neck_places(&bonds, &passes),
+            neck_places(bonds, &passes),
             "+3.3 mm from pass 1, 4.0 mm deep; -8.0 mm from pass 2, 13.5 mm deep"
         );
     }
