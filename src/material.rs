@@ -12,6 +12,12 @@ pub const DENSITY_KG_PER_M3: Bounds = Bounds::new(1.0, 1.0e5, "1 to 1e5 kg/m³")
 pub const STIFFNESS_RATIO: Bounds = Bounds::new(0.1, 100.0, "kn/ks from 0.1 to 100");
 /// Particle friction coefficient.
 pub const FRICTION: Bounds = Bounds::new(0.0, 10.0, "0 to 10");
+/// Mean stress of the packing when its bonds are installed (Pa).
+pub const BONDING_STRESS_PA: Bounds = Bounds::new(1.0e3, 1.0e7, "1 kPa to 10 MPa");
+
+/// PFC's locked-in isotropic stress for its granite (Potyondy & Cundall 2004: σ0 = −0.1 MPa,
+/// compression negative there), a small fraction of any rock's strength.
+pub const DEFAULT_BONDING_STRESS_PA: Real = 0.1e6;
 
 /// How particle radii are drawn between `radius_min_m` and `radius_max_m`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -44,8 +50,18 @@ pub struct Material {
     pub radius_min_m: Real,
     pub radius_max_m: Real,
     pub radius_distribution: RadiusDistribution,
-    /// Target 2D porosity of generated specimens, in (0, 1).
+    /// 2D porosity the packing is first grown to, in (0, 1). It then settles to the bonding
+    /// stress, so a generated specimen's porosity is a little higher (it is in the specimen).
     pub porosity: Real,
+    /// Mean isotropic stress the unbonded packing is brought to before its bonds are installed
+    /// (Pa, compression positive), as PFC's material genesis does: the bonds then start from
+    /// overlaps far below the breaking strain.
+    #[serde(default = "default_bonding_stress")]
+    pub bonding_stress_pa: Real,
+}
+
+fn default_bonding_stress() -> Real {
+    DEFAULT_BONDING_STRESS_PA
 }
 
 /// Built-in materials: data files shipped in `materials/`, compiled in so the binary is self-contained.
@@ -160,6 +176,7 @@ impl Material {
                 "(0, 1) exclusive",
             ));
         }
+        BONDING_STRESS_PA.check("bonding_stress_pa", self.bonding_stress_pa)?;
         Ok(())
     }
 }

@@ -412,12 +412,18 @@ impl Simulation {
     /// Installs a stress-free contact bond at every unbonded particle pair in contact
     /// (overlap > 0). Returns the number of bonds installed.
     pub fn bond_contacts(&mut self) -> usize {
+        self.bond_contacts_within(0.0)
+    }
+
+    /// Installs a stress-free contact bond at every unbonded particle pair whose gap is under
+    /// `gap_m` (m; 0: in contact), at the pair's present overlap or gap.
+    pub fn bond_contacts_within(&mut self, gap_m: Real) -> usize {
         self.derived.pairs.mark_stale();
         let mut n = 0;
         for k in 0..self.contacts.len() {
             let c = self.contacts[k];
             let overlap = self.overlap(c.i as usize, c.j as usize);
-            if overlap > 0.0 && c.bond == BondState::Unbonded {
+            if overlap > -gap_m && c.bond == BondState::Unbonded {
                 self.contacts[k] = Contact {
                     bond: BondState::Intact,
                     rest_overlap: overlap,
@@ -468,12 +474,17 @@ impl Simulation {
 
     /// Number of touching neighbours (particles and walls) of every particle.
     pub fn coordination(&self) -> Vec<u32> {
+        self.coordination_within(0.0)
+    }
+
+    /// Number of neighbours of every particle whose gap is under `gap_m` (m), walls included.
+    pub fn coordination_within(&self, gap_m: Real) -> Vec<u32> {
         let p = &self.particles;
         let mut count = vec![0u32; p.len()];
         for c in &self.contacts {
             let (i, j) = (c.i as usize, c.j as usize);
             let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).norm() - c.rest_overlap;
-            if overlap > 0.0 || c.bond == BondState::Intact {
+            if overlap > -gap_m || c.bond == BondState::Intact {
                 count[i] += 1;
                 count[j] += 1;
             }
@@ -483,7 +494,7 @@ impl Simulation {
             let overlap =
                 |c: usize| p.radius[k] - self.walls[run[c].wall as usize].distance(p.pos[k]);
             count[k] += (0..run.len())
-                .filter(|&c| overlap(c) > 0.0 && acts(run, &self.walls, overlap, c))
+                .filter(|&c| overlap(c) > -gap_m && acts(run, &self.walls, overlap, c))
                 .count() as u32;
         }
         count

@@ -20,19 +20,21 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 mod csv;
+mod floaters;
+mod stress;
 
 /// Format version written into specimen files.
 const SPECIMEN_VERSION: u32 = 1;
 
 /// Version of the generator, part of the cache key: a specimen cached by an older generator is
 /// made again. 2: disks are packed inside a circular wall instead of carved from a square.
-const GENERATOR_VERSION: u32 = 2;
+/// 3: bonded at the material's bonding stress, floaters grown instead of removed.
+const GENERATOR_VERSION: u32 = 3;
 
-/// Particles with fewer contacts are floaters and removed. Two, not PFC's three: every contact
-/// becomes a bond that carries normal and shear force, so two bonds hold a disk (three are
-/// needed only where contacts are frictional and cannot pull); removing down to the 3-core of a
-/// packing this close to isostatic took out 8–10 % of the disks and raised the porosity to 0.23.
-const MIN_CONTACTS: u32 = 2;
+/// Gap under which a pair counts as touching and is bonded, as a fraction of the mean radius
+/// (PFC bonds within a small installation gap). A bond installed across a gap starts in tension
+/// at `kn · gap`, under 0.4 % of the bond strength at this gap.
+const INSTALLATION_GAP: Real = 1e-5;
 
 /// Contact modulus used while packing (Pa); the specimen's own stiffness applies once bonded.
 const PACKING_MODULUS_PA: Real = 30.0e9;
@@ -174,8 +176,10 @@ impl Specimen {
         let pos = place_without_overlap(&small, &params.shape, &mut rng)?;
 
         // Frictionless, unbonded packing inside the outline's walls. Packing stiffness and
-        // density are fixed, so the geometry depends only on radii, porosity, shape and seed
-        // (and one cached specimen serves every stiffness a calibration tries).
+        // density are fixed, so the geometry depends only on radii, porosity, bonding stress,
+        // shape and seed (and one cached specimen serves every stiffness a calibration tries).
+        // The bonding stress is measured at this stiffness: the rock's own, softer contacts at
+        // the same overlaps would carry Ec / 30 GPa of it (the bonds start force-free anyway).
         let packing_material = Material {
             friction: 0.0,
             contact_modulus_pa: PACKING_MODULUS_PA,
@@ -192,15 +196,20 @@ impl Specimen {
         let mut sim = Simulation::new(&packing_material, pos, small, &[], walls, config)?;
 
         grow_to_porosity(&mut sim, &radii, START_SCALE)?;
-        eliminate_floaters(&mut sim, MIN_CONTACTS)?;
-
+        let area = params.shape.area();
+        stress::install_isotropic_stress(&mut sim, kn, area, material.bonding_stress_pa, quench)?;
+        let gap = INSTALLATION_GAP * material.mean_radius_m();
+        floaters::grow_floaters(&mut sim, gap);
+        // The grown floaters' masses, and their contacts.
+        sim.set_radii(sim.particles.radius.clone())?;
+        sim.refresh_contacts();
         if let Shape::Disk { .. } = params.shape {
-            // The rim's contacts do not become bonds: particles held only by it are floaters.
+            // The rim's contacts do not become bonds.
             sim.remove_walls();
             sim.refresh_contacts();
-            eliminate_floaters(&mut sim, MIN_CONTACTS)?;
         }
-        sim.bond_contacts();
+        remove_unheld(&mut sim, gap)?;
+        sim.bond_contacts_within(gap);
         let bonds: Vec<(u32, u32)> = sim
             .contacts()
             .iter()
@@ -223,7 +232,7 @@ impl Specimen {
     }
 
     /// Reads the specimen for these inputs from `cache_dir` if it was made before, otherwise
-    /// generates it and stores it there. Only what shapes the packing (radii, porosity, shape,
+    /// generates it and stores it there. Only what shapes the packing (radii, porosity, bonding stress, shape,
     /// seed) keys the cache, so calibration rounds reuse one specimen.
     pub fn load_or_generate(
         material: &Material,
@@ -246,11 +255,12 @@ impl Specimen {
     /// Where `load_or_generate` keeps the specimen for these inputs in `dir`.
     pub fn cache_path(material: &Material, params: &GenerationParams, dir: &Path) -> PathBuf {
         let key = format!(
-            "v{SPECIMEN_VERSION}g{GENERATOR_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "v{SPECIMEN_VERSION}g{GENERATOR_VERSION}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             material.radius_min_m,
             material.radius_max_m,
             material.radius_distribution,
             material.porosity,
+            material.bonding_stress_pa,
             params.shape,
             params.seed
         );
@@ -556,15 +566,15 @@ fn quench(sim: &mut Simulation) -> Result<()> {
     Ok(())
 }
 
-/// Removes particles with fewer than `min_contacts` contacts until none is left. The packing
-/// is jammed at the target porosity, so few go.
-fn eliminate_floaters(sim: &mut Simulation, min_contacts: u32) -> Result<()> {
+/// Removes the particles that fewer than `floaters::BONDS_HELD` particles touch within `gap_m`
+/// (floaters that growth could not hold, disks of a rim), until none is left.
+fn remove_unheld(sim: &mut Simulation, gap_m: Real) -> Result<()> {
     // Every round removes at least one particle, so this ends.
     loop {
-        let keep: Vec<bool> = sim
-            .coordination()
+        let (particles, _) = floaters::neighbours_within(sim, gap_m);
+        let keep: Vec<bool> = particles
             .iter()
-            .map(|&c| c >= min_contacts)
+            .map(|&c| c >= floaters::BONDS_HELD)
             .collect();
         if keep.iter().all(|&k| k) {
             return Ok(());
