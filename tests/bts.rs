@@ -63,10 +63,19 @@ fn disk_specimen_is_packed_to_its_rim() {
         mean_gap < 0.25 * m.radius_min_m,
         "mean gap between the rim particles and the circle {mean_gap:.3e} m"
     );
+    // As dense as a square of the same area: the rim is not a loose ring (packed at the same
+    // bonding stress, both are a little more porous than the material's packing target).
+    let side = DIAMETER_M * (std::f64::consts::PI / 4.0).sqrt();
+    let square = Shape::Rectangle {
+        width_m: side,
+        height_m: side,
+    };
+    let s = Specimen::generate(&m, &GenerationParams::new(square, 1)).unwrap();
     assert!(
-        (d.porosity - m.porosity).abs() < 0.02,
-        "porosity {} against the material's {}",
+        (d.porosity - s.porosity).abs() < 0.02,
+        "porosity {} against the square's {} (the material's packing target {})",
         d.porosity,
+        s.porosity,
         m.porosity
     );
 }

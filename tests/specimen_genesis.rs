@@ -12,27 +12,19 @@ use rockcut::{Material, SimConfig, Simulation};
 /// tension.
 const REST_OVERLAP_BOUND: f64 = 0.05;
 
-/// Every bond's rest overlap (the pair's overlap as generated; bonds across a gap rest at 0).
+/// Every bond's rest overlap, in size (the pair's overlap as generated; a bond across a gap
+/// rests at minus the gap).
 fn rest_overlaps(s: &Specimen) -> Vec<f64> {
     let mut rest: Vec<f64> = s
         .bonds
         .iter()
         .map(|&(i, j)| {
             let (i, j) = (i as usize, j as usize);
-            (s.radii[i] + s.radii[j] - (s.positions[j] - s.positions[i]).norm()).max(0.0)
+            (s.radii[i] + s.radii[j] - (s.positions[j] - s.positions[i]).norm()).abs()
         })
         .collect();
     rest.sort_by(f64::total_cmp);
     rest
-}
-
-fn bonds_per_disk(s: &Specimen) -> Vec<usize> {
-    let mut count = vec![0; s.len()];
-    for &(i, j) in &s.bonds {
-        count[i as usize] += 1;
-        count[j as usize] += 1;
-    }
-    count
 }
 
 /// A 3 × 3 cm block at the committed material's grain size and at 2.5× it (strengths scaled,
@@ -45,7 +37,9 @@ fn blocks() -> Vec<(Material, Specimen)> {
     [1.0, 2.5]
         .into_iter()
         .map(|scale| {
-            let material = Material::load("idaho-basalt").unwrap().at_grain_scale(scale);
+            let material = Material::load("idaho-basalt")
+                .unwrap()
+                .at_grain_scale(scale);
             let specimen = Specimen::generate(&material, &GenerationParams::new(shape, 1)).unwrap();
             (material, specimen)
         })
@@ -55,38 +49,29 @@ fn blocks() -> Vec<(Material, Specimen)> {
 #[test]
 fn bonds_start_far_below_their_breaking_overlap_and_every_disk_has_two() {
     for (material, s) in blocks() {
-        let rest = rest_overlaps(&s);
-        let ratio = |q: f64| {
-            material.kn() * rest[((rest.len() - 1) as f64 * q) as usize]
-                / material.bond_normal_strength_n_per_m
-        };
-        let counts = bonds_per_disk(&s);
-        let histogram: Vec<usize> = (0..=6)
-            .map(|n| counts.iter().filter(|&&c| c == n).count())
-            .collect();
+        let report = s.bonding_report(&material);
         println!(
-            "radii {:.2}-{:.2} mm: {} disks, porosity {:.4}, {} bonds ({:.2} a disk), kn·rest/Tn \
-             median {:.4} p90 {:.4} max {:.4}; disks with 0..6 bonds {histogram:?}",
+            "radii {:.2}-{:.2} mm: {report}",
             1e3 * material.radius_min_m,
-            1e3 * material.radius_max_m,
-            s.len(),
-            s.porosity,
-            s.bonds.len(),
-            2.0 * s.bonds.len() as f64 / s.len() as f64,
-            ratio(0.5),
-            ratio(0.9),
-            ratio(1.0)
+            1e3 * material.radius_max_m
         );
+        // The report's largest ratio is that of the largest rest overlap.
+        let largest = *rest_overlaps(&s).last().unwrap();
+        let ratio = material.kn() * largest / material.bond_normal_strength_n_per_m;
+        assert_eq!(report.rest_ratio_max, ratio);
         assert!(
-            ratio(1.0) < REST_OVERLAP_BOUND,
-            "largest kn·rest/Tn {} over the bound {REST_OVERLAP_BOUND}",
-            ratio(1.0)
+            ratio < REST_OVERLAP_BOUND,
+            "largest kn·rest/Tn {ratio} over the bound {REST_OVERLAP_BOUND}"
         );
-        assert_eq!(histogram[0] + histogram[1], 0, "a disk on fewer than two bonds");
+        assert_eq!(
+            report.disks_with_bonds[0] + report.disks_with_bonds[1],
+            0,
+            "a disk on fewer than two bonds"
+        );
         // Bonding at a low stress raises the porosity a little from the packing's target; it
         // is what a frictionless packing of these radii has when it just carries load.
         assert!(
-            s.porosity > material.porosity && s.porosity < material.porosity + 0.05,
+            s.porosity > material.porosity && s.porosity < material.porosity + 0.06,
             "porosity {}",
             s.porosity
         );

@@ -49,7 +49,8 @@ pub struct Contact {
     pub shear_force: Real,
     pub bond: BondState,
     /// Overlap at which the normal force is zero (m): the overlap the pair had when its bond was
-    /// installed, so bonds start stress-free; zero for pairs never bonded.
+    /// installed, so bonds start stress-free (negative for a bond installed across a gap);
+    /// zero for pairs never bonded.
     pub rest_overlap: Real,
 }
 

@@ -212,7 +212,7 @@ impl Simulation {
             .iter()
             .map(|&(i, j)| Contact {
                 bond: BondState::Intact,
-                rest_overlap: sim.overlap(i as usize, j as usize).max(0.0),
+                rest_overlap: sim.overlap(i as usize, j as usize),
                 ..Contact::new(i, j)
             })
             .collect();

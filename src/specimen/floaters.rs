@@ -138,7 +138,9 @@ fn tangent_disks(a: (Vec2, Real), b: (Vec2, Real), c: (Vec2, Real)) -> Vec<(Vec2
     if det.abs() <= 1e-12 * u1.norm_squared().max(u2.norm_squared()) {
         return Vec::new();
     }
-    let solve = |s1: Real, s2: Real| Vec2::new((s1 * u2.y - s2 * u1.y) / det, (u1.x * s2 - u2.x * s1) / det);
+    let solve = |s1: Real, s2: Real| {
+        Vec2::new((s1 * u2.y - s2 * u1.y) / det, (u1.x * s2 - u2.x * s1) / det)
+    };
     let y0 = solve(f1, f2);
     let q = solve(g1, g2);
     // |y0 + ρ q|² = (ρ + r_a)².
@@ -146,7 +148,11 @@ fn tangent_disks(a: (Vec2, Real), b: (Vec2, Real), c: (Vec2, Real)) -> Vec<(Vec2
     let qb = 2.0 * (y0.dot(&q) - ra);
     let qc = y0.norm_squared() - ra * ra;
     let roots: Vec<Real> = if qa.abs() < 1e-12 {
-        if qb != 0.0 { vec![-qc / qb] } else { Vec::new() }
+        if qb != 0.0 {
+            vec![-qc / qb]
+        } else {
+            Vec::new()
+        }
     } else {
         let disc = qb * qb - 4.0 * qa * qc;
         if disc < 0.0 {

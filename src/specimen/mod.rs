@@ -32,8 +32,8 @@ const SPECIMEN_VERSION: u32 = 1;
 const GENERATOR_VERSION: u32 = 3;
 
 /// Gap under which a pair counts as touching and is bonded, as a fraction of the mean radius
-/// (PFC bonds within a small installation gap). A bond installed across a gap starts in tension
-/// at `kn · gap`, under 0.4 % of the bond strength at this gap.
+/// (PFC bonds within a small installation gap). A bond installed across a gap rests at it, force
+/// free; `kn · gap` is under 0.4 % of the bond strength at this gap.
 const INSTALLATION_GAP: Real = 1e-5;
 
 /// Contact modulus used while packing (Pa); the specimen's own stiffness applies once bonded.
@@ -144,6 +144,38 @@ impl GenerationParams {
     }
 }
 
+/// How a specimen is bonded (`Specimen::bonding_report`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BondingReport {
+    pub disks: usize,
+    pub bonds: usize,
+    pub porosity: Real,
+    /// `disks_with_bonds[n]`: the number of disks with `n` bonds.
+    pub disks_with_bonds: Vec<usize>,
+    /// `kn · |rest_overlap| / Tn` over the bonds: median, 90th percentile, largest.
+    pub rest_ratio_median: Real,
+    pub rest_ratio_p90: Real,
+    pub rest_ratio_max: Real,
+}
+
+impl std::fmt::Display for BondingReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} disks, {} bonds ({:.2} a disk), porosity {:.4}; disks with 0, 1, 2, … bonds: \
+             {:?}; kn·|rest_overlap|/Tn median {:.4}, 90th percentile {:.4}, largest {:.4}",
+            self.disks,
+            self.bonds,
+            2.0 * self.bonds as Real / self.disks.max(1) as Real,
+            self.porosity,
+            self.disks_with_bonds,
+            self.rest_ratio_median,
+            self.rest_ratio_p90,
+            self.rest_ratio_max
+        )
+    }
+}
+
 /// A bonded packing: particle centres and radii, and the bonded pairs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Specimen {
@@ -229,6 +261,45 @@ impl Specimen {
             radii,
             bonds,
         })
+    }
+
+    /// How the specimen is bonded: bonds per disk, and the bonds' rest overlaps in units of
+    /// the overlap at which `material`'s bond breaks in tension (`kn · |rest_overlap| / Tn`; a
+    /// bond across a gap rests at minus the gap).
+    pub fn bonding_report(&self, material: &Material) -> BondingReport {
+        let mut bonds_per_disk = vec![0usize; self.len()];
+        let mut ratios: Vec<Real> = self
+            .bonds
+            .iter()
+            .map(|&(i, j)| {
+                let (i, j) = (i as usize, j as usize);
+                bonds_per_disk[i] += 1;
+                bonds_per_disk[j] += 1;
+                let overlap =
+                    self.radii[i] + self.radii[j] - (self.positions[j] - self.positions[i]).norm();
+                material.kn() * overlap.abs() / material.bond_normal_strength_n_per_m
+            })
+            .collect();
+        ratios.sort_by(Real::total_cmp);
+        let quantile = |q: Real| {
+            ratios
+                .get(((ratios.len().max(1) - 1) as Real * q).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        let most = bonds_per_disk.iter().copied().max().unwrap_or(0);
+        let histogram = (0..=most)
+            .map(|n| bonds_per_disk.iter().filter(|&&c| c == n).count())
+            .collect();
+        BondingReport {
+            disks: self.len(),
+            bonds: self.bonds.len(),
+            porosity: self.porosity,
+            disks_with_bonds: histogram,
+            rest_ratio_median: quantile(0.5),
+            rest_ratio_p90: quantile(0.9),
+            rest_ratio_max: quantile(1.0),
+        }
     }
 
     /// Reads the specimen for these inputs from `cache_dir` if it was made before, otherwise

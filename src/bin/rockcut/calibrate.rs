@@ -13,6 +13,7 @@ use rockcut::calibrate::{
 use rockcut::output::picture::{self, Series};
 use rockcut::output::{csv::write_csv, vtk};
 use rockcut::scene::dcb::DcbParams;
+use rockcut::scene::description::GRAIN_SCALE;
 use rockcut::sim::SimConfig;
 use rockcut::specimen::{GenerationParams, Shape, Specimen};
 use rockcut::{Error, Material};
@@ -159,6 +160,9 @@ pub(crate) struct GenerateArgs {
     /// Disk diameter (mm), instead of a rectangle.
     #[arg(long)]
     diameter_mm: Option<f64>,
+    /// Grain-size factor: radii and bond strengths × this (as `cut --grain-scale`), 0.2–10.
+    #[arg(long, default_value_t = 1.0)]
+    grain_scale: f64,
     /// Seed of the generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -351,7 +355,8 @@ pub(crate) fn run_calibrate(args: &CalibrateArgs) -> Result<(), Error> {
 
 pub(crate) fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
     refuse_overwrite(&args.output)?;
-    let material = Material::load(&args.material)?;
+    GRAIN_SCALE.check("grain_scale", args.grain_scale)?;
+    let material = Material::load(&args.material)?.at_grain_scale(args.grain_scale);
     let shape = match (args.width_mm, args.height_mm, args.diameter_mm) {
         (Some(w), Some(h), None) => Shape::Rectangle {
             width_m: w * 1e-3,
@@ -377,11 +382,9 @@ pub(crate) fn run_generate(args: &GenerateArgs) -> Result<(), Error> {
     })?;
     specimen.save(&args.output)?;
     println!(
-        "wrote {}: {} particles, {} bonds, porosity {:.4}",
+        "wrote {}: {}",
         args.output.display(),
-        specimen.len(),
-        specimen.bonds.len(),
-        specimen.porosity
+        specimen.bonding_report(&material)
     );
     Ok(())
 }
