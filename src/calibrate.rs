@@ -17,6 +17,7 @@ use crate::scene::bts::{BtsPoint, BtsResult, run_bts};
 use crate::scene::dcb::{DcbParams, DcbPoint, DcbResult, run_dcb};
 use crate::scene::ucs::{UcsParams, UcsPoint, UcsResult, run_ucs};
 use crate::specimen::{GenerationParams, Shape, Specimen};
+use crate::stats::Spread;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -172,19 +173,26 @@ pub struct MacroValues {
 }
 
 impl MacroValues {
-    fn zip_with(&self, other: &MacroValues, f: impl Fn(Real, Real) -> Real) -> MacroValues {
-        MacroValues {
-            ucs_pa: f(self.ucs_pa, other.ucs_pa),
-            tensile_strength_pa: f(self.tensile_strength_pa, other.tensile_strength_pa),
-            youngs_modulus_pa: f(self.youngs_modulus_pa, other.youngs_modulus_pa),
-            poisson_ratio: f(self.poisson_ratio, other.poisson_ratio),
-            k_ic_pa_sqrt_m: f(self.k_ic_pa_sqrt_m, other.k_ic_pa_sqrt_m),
-            g_ic_j_per_m2: f(self.g_ic_j_per_m2, other.g_ic_j_per_m2),
-        }
-    }
+    /// Each value's name and getter, in the order of [`MacroValues::from_fn`].
+    const FIELDS: [(&'static str, fn(&MacroValues) -> Real); 6] = [
+        ("ucs_pa", |v| v.ucs_pa),
+        ("tensile_strength_pa", |v| v.tensile_strength_pa),
+        ("youngs_modulus_pa", |v| v.youngs_modulus_pa),
+        ("poisson_ratio", |v| v.poisson_ratio),
+        ("k_ic_pa_sqrt_m", |v| v.k_ic_pa_sqrt_m),
+        ("g_ic_j_per_m2", |v| v.g_ic_j_per_m2),
+    ];
 
-    fn map(&self, f: impl Fn(Real) -> Real) -> MacroValues {
-        self.zip_with(self, |a, _| f(a))
+    /// The values `f(k)` for the fields in the order of [`MacroValues::FIELDS`].
+    fn from_fn(f: impl Fn(usize) -> Real) -> MacroValues {
+        MacroValues {
+            ucs_pa: f(0),
+            tensile_strength_pa: f(1),
+            youngs_modulus_pa: f(2),
+            poisson_ratio: f(3),
+            k_ic_pa_sqrt_m: f(4),
+            g_ic_j_per_m2: f(5),
+        }
     }
 }
 
@@ -239,20 +247,19 @@ impl SeedSpread {
                 &format!("one seed per measurement ({})", measured.len()),
             ));
         }
-        let (first, rest) = (measured[0], &measured[1..]);
-        let n = measured.len() as Real;
-        let fold =
-            |f: &dyn Fn(Real, Real) -> Real| rest.iter().fold(first, |acc, v| acc.zip_with(v, f));
-        let mean = fold(&|a, b| a + b).map(|sum| sum / n);
-        let squares = measured.iter().fold(mean.map(|_| 0.0), |acc, v| {
-            acc.zip_with(&v.zip_with(&mean, |a, m| (a - m).powi(2)), |a, b| a + b)
+        // One spread per property, over the seeds in their order (crate::stats).
+        let spreads = MacroValues::FIELDS.map(|(name, get)| {
+            let column: Vec<Real> = measured.iter().map(get).collect();
+            Spread::of(name, &column)
         });
+        let checked = spreads.into_iter().collect::<Result<Vec<Spread>>>()?;
+        let pick = |f: fn(&Spread) -> Real| MacroValues::from_fn(|k| f(&checked[k]));
         Ok(SeedSpread {
             seeds: seeds.to_vec(),
-            mean,
-            min: fold(&Real::min),
-            max: fold(&Real::max),
-            std_dev: squares.map(|s| if n > 1.0 { (s / (n - 1.0)).sqrt() } else { 0.0 }),
+            mean: pick(|s| s.mean),
+            min: pick(|s| s.min),
+            max: pick(|s| s.max),
+            std_dev: pick(|s| s.std_dev),
         })
     }
 }

@@ -22,6 +22,7 @@ pub mod calibrate;
 pub mod capi;
 pub mod chips;
 pub mod dem;
+pub mod ensemble;
 pub mod error;
 mod ffi_ptr;
 /// cbindgen:ignore
@@ -33,6 +34,7 @@ pub mod output;
 pub mod rig;
 pub mod scene;
 pub mod specimen;
+pub mod stats;
 pub mod sweep;
 
 pub use dem::{contact, energy, math, neighbor, particles, pool, sim, wall};

@@ -71,6 +71,42 @@ pub fn run_sweep(
         ));
     };
     let cases = sweep_cases(base, spacings_m, width_m, height_m)?;
+    run_sweep_cases(material, specimen, &cases, workers, observer)
+}
+
+/// Runs a sweep's cases (from [`sweep_cases`], each then changed as the caller needs, e.g.
+/// shifted sideways: `LcmParams::shifted`), `workers` at a time, each on one thread.
+pub fn run_sweep_cases(
+    material: &Material,
+    specimen: &Specimen,
+    cases: &[LcmParams],
+    workers: usize,
+    observer: &dyn CaseObserver,
+) -> Result<SweepResult> {
+    if !(1..=256).contains(&workers) {
+        return Err(Error::invalid("workers", workers, "1 to 256"));
+    }
+    let Some(first) = cases.first() else {
+        return Err(Error::invalid("spacings", "none", "at least one spacing"));
+    };
+    let crate::specimen::Shape::Rectangle { width_m, height_m } = specimen.shape else {
+        return Err(Error::invalid(
+            "specimen.shape",
+            "disk",
+            "a rectangular block for the LCM",
+        ));
+    };
+    for c in cases {
+        if c.sim.threads != 1 {
+            return Err(Error::invalid(
+                "case threads",
+                c.sim.threads,
+                "1 (a sweep runs its cases side by side, one thread each)",
+            ));
+        }
+        c.validate(width_m, height_m)?;
+    }
+    let penetration_m = first.penetration_m;
     let pool = WorkerPool::new(workers, "rockcut-sweep")?;
     let results: Vec<Result<LcmResult>> = pool.install(|| {
         cases
@@ -86,7 +122,7 @@ pub fn run_sweep(
     });
     let cases = results.into_iter().collect::<Result<Vec<_>>>()?;
     Ok(SweepResult {
-        penetration_m: base.penetration_m,
+        penetration_m,
         optimum: optimum(&cases),
         cases,
     })
@@ -147,20 +183,24 @@ pub fn mean_over_seeds(sweeps: &[SweepResult]) -> Vec<SeedMean> {
 }
 
 /// The mean of each spacing's specific energies over the seeds (`None`: no main chip).
-fn mean_of_points(per_seed: &[Vec<(Real, Option<Real>)>]) -> Vec<SeedMean> {
-    let Some(first) = per_seed.first() else {
+pub(crate) fn mean_of_points<P: AsRef<[(Real, Option<Real>)]>>(per_seed: &[P]) -> Vec<SeedMean> {
+    let Some(first) = per_seed.first().map(AsRef::as_ref) else {
         return Vec::new();
     };
     (0..first.len())
         .map(|k| {
             let energies: Vec<Real> = per_seed
                 .iter()
-                .filter_map(|points| points.get(k).and_then(|p| p.1))
+                .filter_map(|points| points.as_ref().get(k).and_then(|p| p.1))
                 .collect();
             SeedMean {
                 s_over_p: first[k].0,
-                mean_specific_energy_j_per_m3: (!energies.is_empty())
-                    .then(|| energies.iter().sum::<Real>() / energies.len() as Real),
+                // `None` exactly when no seed chipped, the one case `mean` refuses.
+                mean_specific_energy_j_per_m3: crate::stats::mean(
+                    "specific_energy_j_per_m3",
+                    &energies,
+                )
+                .ok(),
                 chipped: energies.len(),
                 seeds: per_seed.len(),
             }
@@ -270,7 +310,7 @@ mod tests {
         assert_eq!(means[2].mean_specific_energy_j_per_m3, None);
         let o = optimum_of_means(&means).unwrap();
         assert_eq!(o.best_s_over_p, 10.0);
-        assert!(mean_of_points(&[]).is_empty());
+        assert!(mean_of_points::<Vec<_>>(&[]).is_empty());
     }
 
     #[test]

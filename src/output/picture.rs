@@ -689,7 +689,7 @@ impl Canvas {
 }
 
 /// How a chart series is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Draw<'a> {
     /// A line through the points (a lone point as a dot): a measured curve.
     Line,
@@ -699,6 +699,12 @@ pub enum Draw<'a> {
     /// point's y is not used. For cases that have no value on the y axis (a groove has no
     /// specific energy), so the chart still shows every case.
     AxisMarks(&'a str),
+    /// A dot at each point, no line: single draws (an ensemble's members).
+    Dots,
+    /// A line through the points with a dot on each and a vertical bar from `low` to `high`
+    /// at each (one `(low, high)` per point; a non-finite one draws no bar): an ensemble's
+    /// means with their intervals.
+    ErrorBars(&'a [(f64, f64)]),
 }
 
 /// One series of a chart.
@@ -735,6 +741,37 @@ impl<'a> Series<'a> {
             draw: Draw::AxisMarks(label),
             ..Series::line(name, points)
         }
+    }
+
+    pub fn dots(name: &'a str, points: &'a [(f64, f64)]) -> Self {
+        Series {
+            draw: Draw::Dots,
+            ..Series::line(name, points)
+        }
+    }
+
+    /// Points with an interval each (`bars`: `(low, high)` per point).
+    pub fn error_bars(name: &'a str, points: &'a [(f64, f64)], bars: &'a [(f64, f64)]) -> Self {
+        Series {
+            draw: Draw::ErrorBars(bars),
+            ..Series::line(name, points)
+        }
+    }
+
+    /// The bars of an error-bar series that are drawn: `(x, low, high)` of finite points
+    /// with finite ends.
+    fn finite_bars(&self) -> Vec<(f64, f64, f64)> {
+        let Draw::ErrorBars(bars) = self.draw else {
+            return Vec::new();
+        };
+        self.points
+            .iter()
+            .zip(bars)
+            .filter(|(p, b)| {
+                p.0.is_finite() && p.1.is_finite() && b.0.is_finite() && b.1.is_finite()
+            })
+            .map(|(p, b)| (p.0, b.0, b.1))
+            .collect()
     }
 
     /// The same series in palette colour `k`.
@@ -833,7 +870,18 @@ fn chart_ranges(series: &[Series]) -> Ranges {
     };
     let marks = series.iter().any(|s| matches!(s.draw, Draw::AxisMarks(_)));
     let zero = marks.then_some(0.0);
-    let y = range(&mut valued().map(|p| p.1).chain(zero), 0.02);
+    let bar_ends: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.finite_bars())
+        .flat_map(|(_, lo, hi)| [lo, hi])
+        .collect();
+    let y = range(
+        &mut valued()
+            .map(|p| p.1)
+            .chain(zero)
+            .chain(bar_ends.iter().copied()),
+        0.02,
+    );
     // Headroom for the legend in the upper right, so that it hides no point: the fraction of
     // the plot's height it takes, from the SVG layout (rows of ~26 px in a plot of ~590 px).
     let legend = if series.is_empty() {
@@ -922,6 +970,34 @@ fn draw_chart<DB: DrawingBackend>(
                     .legend(move |(x, y)| {
                         EmptyElement::at((x, y))
                             + PathElement::new(vec![(0, 0), (sample, 0)], line)
+                            + Circle::new((sample / 2, 0), dot, colour.filled())
+                    });
+            }
+            Draw::Dots => {
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, dot, colour.filled())))?
+                    .label(s.name)
+                    .legend(move |(x, y)| Circle::new((x + sample / 2, y), dot, colour.filled()));
+            }
+            Draw::ErrorBars(_) => {
+                let cap = px(6.0) as i32;
+                let bars = s.finite_bars();
+                chart.draw_series(
+                    bars.iter()
+                        .map(|&(x, lo, hi)| PathElement::new(vec![(x, lo), (x, hi)], line)),
+                )?;
+                // A cap at each end of each bar.
+                chart.draw_series(bars.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]).map(
+                    |end| EmptyElement::at(end) + PathElement::new(vec![(-cap, 0), (cap, 0)], line),
+                ))?;
+                chart.draw_series(LineSeries::new(points.iter().copied(), line))?;
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, dot, colour.filled())))?
+                    .label(s.name)
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (sample, 0)], line)
+                            + PathElement::new(vec![(sample / 2, -cap), (sample / 2, cap)], line)
                             + Circle::new((sample / 2, 0), dot, colour.filled())
                     });
             }

@@ -106,6 +106,17 @@ impl LcmParams {
         (x1, x1 + self.spacing_m)
     }
 
+    /// The same cut with both passes moved sideways by `shift_m` from where they are now on
+    /// a block `block_width_m` wide: an ensemble's perturbation of one packing by less than a
+    /// grain. A shift of 0 leaves the settings as they are, to the bit.
+    pub fn shifted(&self, shift_m: Real, block_width_m: Real) -> LcmParams {
+        let mut p = self.clone();
+        if shift_m != 0.0 {
+            p.first_pass_x_m = Some(self.pass_positions(block_width_m).0 + shift_m);
+        }
+        p
+    }
+
     /// Checks the scene against the block before anything runs.
     pub fn validate(&self, block_width_m: Real, block_height_m: Real) -> Result<()> {
         BLOCK_SIZE_M.check("block_width_m", block_width_m)?;
@@ -249,4 +260,17 @@ pub struct PassResult {
     pub broken_tension: usize,
     pub broken_shear: usize,
     pub curve: Vec<ForcePoint>,
+}
+
+impl PassResult {
+    /// The mean normal force over the pass (N per m depth): the mean of its points, each the
+    /// mean of the same number of steps, so the mean over the recorded steps; 0 for a pass
+    /// without points. A method, not a field, so saved rigs keep their layout.
+    pub fn mean_normal_force_n_per_m(&self) -> Real {
+        if self.curve.is_empty() {
+            return 0.0;
+        }
+        let sum: Real = self.curve.iter().map(|q| q.normal_force_n_per_m).sum();
+        sum / self.curve.len() as Real
+    }
 }

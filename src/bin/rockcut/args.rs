@@ -72,6 +72,10 @@ pub(crate) struct LcmArgs {
     /// Frozen far field: hold in place the particles more than this deep (mm) below the top.
     #[arg(long)]
     freeze_below_mm: Option<f64>,
+    /// Move both passes sideways by this much (mm, − to the left) from their default place
+    /// (centred on the block): one member of an ensemble's --shifts-mm run alone.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    shift_mm: f64,
     #[command(flatten)]
     pub(crate) run: RunArgs,
 }
@@ -94,7 +98,25 @@ impl LcmArgs {
         Ok(m.at_grain_scale(self.grain_scale))
     }
 
+    /// `--shift-mm`.
+    pub(crate) fn shift_mm(&self) -> f64 {
+        self.shift_mm
+    }
+
+    /// The cut at `spacing_m`, its passes moved by `--shift-mm`.
     pub(crate) fn params(&self, spacing_m: f64) -> LcmParams {
+        self.params_shifted(spacing_m, self.shift_mm)
+    }
+
+    /// The cut at `spacing_m` with both passes moved by `shift_mm` (mm) from their default
+    /// place: what `--shift-mm` gives, so an ensemble's member is the plain run's scene to
+    /// the bit.
+    pub(crate) fn params_shifted(&self, spacing_m: f64, shift_mm: f64) -> LcmParams {
+        self.unshifted(spacing_m)
+            .shifted(shift_mm * 1e-3, self.block_width_mm * 1e-3)
+    }
+
+    fn unshifted(&self, spacing_m: f64) -> LcmParams {
         let mut p = LcmParams {
             penetration_m: self.penetration_mm * 1e-3,
             spacing_m,
@@ -173,6 +195,150 @@ pub(crate) fn checked_seeds(seeds: &[u64]) -> Result<Vec<u64>, Error> {
         other => other,
     })?;
     Ok(seeds.to_vec())
+}
+
+/// The members of an ensemble run (`cut`, `sweep`): seeds and shifts. See docs/ensembles.md.
+#[derive(Args)]
+pub(crate) struct EnsembleArgs {
+    /// Cut the blocks of these seeds (comma-separated, each once, at most 32; replaces
+    /// --seed): an ensemble whose members differ by the packing. Each member's files go to
+    /// OUT/seed-N/, and the statistics over them to OUT/ensemble.json and ensemble.csv.
+    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
+    pub(crate) seeds: Vec<u64>,
+    /// An ensemble of the blocks of seeds 1 to N (2 to 32; with --shifts-mm, 1 to 32).
+    #[arg(long, conflicts_with_all = ["seed", "seeds"])]
+    pub(crate) members: Option<u64>,
+    /// Cut each seed's block with both passes moved sideways by each of these shifts (mm,
+    /// comma-separated, each once): members that differ by less than a grain on one packing
+    /// (its chaos, not the packing's scatter). Folders OUT/seed-N-shift-Xmm/.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        conflicts_with = "shift_mm"
+    )]
+    pub(crate) shifts_mm: Vec<f64>,
+}
+
+/// An ensemble's members with the folder each writes to.
+pub(crate) struct EnsemblePlan {
+    pub(crate) members: Vec<rockcut::ensemble::Member>,
+    /// Each member's shift as given (mm), for its scene and folder.
+    pub(crate) shifts_mm: Vec<f64>,
+    pub(crate) folders: Vec<String>,
+    /// Whether `--shifts-mm` was given (the folders then name the shift).
+    pub(crate) shifted: bool,
+}
+
+impl EnsembleArgs {
+    /// Whether any ensemble flag was given.
+    pub(crate) fn given(&self) -> bool {
+        !self.seeds.is_empty() || self.members.is_some() || !self.shifts_mm.is_empty()
+    }
+
+    /// The members (seed by seed, each at every shift), or an error naming the flag: no
+    /// seeds, a seed or shift given twice, fewer than 2 members in all (one member has no
+    /// interval), more than 32 seeds.
+    pub(crate) fn plan(&self, seed: u64) -> Result<EnsemblePlan, Error> {
+        let seed_flag = if self.members.is_some() {
+            "--members"
+        } else {
+            "--seeds"
+        };
+        let seeds: Vec<u64> = match self.members {
+            Some(n) => {
+                if !(1..=32).contains(&n) {
+                    return Err(Error::invalid(
+                        "--members",
+                        n,
+                        "2 to 32 (1 to 32 with --shifts-mm): an ensemble's interval needs two                          members or more",
+                    ));
+                }
+                (1..=n).collect()
+            }
+            None if self.seeds.is_empty() => vec![seed],
+            None => checked_seeds(&self.seeds)?,
+        };
+        let shifted = !self.shifts_mm.is_empty();
+        let shifts_mm = if shifted {
+            self.shifts_mm.clone()
+        } else {
+            vec![0.0]
+        };
+        if let Some(s) = shifts_mm
+            .iter()
+            .find(|s| !(s.is_finite() && s.abs() <= 50.0))
+        {
+            return Err(Error::invalid("--shifts-mm", s, "−50 to 50 mm"));
+        }
+        if let Some(k) = (1..shifts_mm.len()).find(|&k| shifts_mm[..k].contains(&shifts_mm[k])) {
+            return Err(Error::invalid(
+                "--shifts-mm",
+                format!("{} twice", shifts_mm[k]),
+                "each shift once",
+            ));
+        }
+        let shifts_m: Vec<f64> = shifts_mm.iter().map(|s| s * 1e-3).collect();
+        let members = rockcut::ensemble::members(&seeds, &shifts_m).map_err(|e| match e {
+            Error::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => {
+                let flag = match field.as_str() {
+                    "seeds" => seed_flag.to_string(),
+                    "shifts" => "--shifts-mm".to_string(),
+                    _ if shifted && !self.seeds.is_empty() => "--seeds × --shifts-mm".into(),
+                    _ if shifted => "--shifts-mm".into(),
+                    _ => seed_flag.to_string(),
+                };
+                Error::InvalidInput {
+                    field: flag,
+                    value,
+                    allowed,
+                }
+            }
+            other => other,
+        })?;
+        let member_shifts_mm: Vec<f64> = seeds
+            .iter()
+            .flat_map(|_| shifts_mm.iter().copied())
+            .collect();
+        let folders = members
+            .iter()
+            .zip(&member_shifts_mm)
+            .map(|(m, s)| {
+                if shifted {
+                    format!("seed-{}-shift-{s}mm", m.seed)
+                } else {
+                    format!("seed-{}", m.seed)
+                }
+            })
+            .collect();
+        Ok(EnsemblePlan {
+            members,
+            shifts_mm: member_shifts_mm,
+            folders,
+            shifted,
+        })
+    }
+
+    /// [`EnsembleArgs::plan`], but `--seeds N` with one seed alone is the plain run on that
+    /// seed's block, in `seed-N/` (what `sweep --seeds` did before ensembles).
+    pub(crate) fn plan_or_one_seed(&self, seed: u64) -> Result<EnsemblePlan, Error> {
+        match self.seeds.as_slice() {
+            &[one] if self.shifts_mm.is_empty() && self.members.is_none() => Ok(EnsemblePlan {
+                members: vec![rockcut::ensemble::Member {
+                    seed: one,
+                    shift_m: 0.0,
+                }],
+                shifts_mm: vec![0.0],
+                folders: vec![format!("seed-{one}")],
+                shifted: false,
+            }),
+            _ => self.plan(seed),
+        }
+    }
 }
 
 /// Settings every simulating command shares.

@@ -1,6 +1,6 @@
 //! The `cut` command: one two-pass cut, its progress, checkpoints and files.
 
-use crate::args::LcmArgs;
+use crate::args::{EnsembleArgs, LcmArgs};
 use crate::page::write_cut_page;
 use crate::report::{
     cut_summary, plot_svg_and_png, print_cut, print_written, spinner, to_json, write_file,
@@ -20,13 +20,13 @@ use std::time::{Duration, Instant};
 #[derive(Args)]
 pub(crate) struct CutArgs {
     #[command(flatten)]
-    lcm: LcmArgs,
+    pub(crate) lcm: LcmArgs,
     /// Spacing s between the two passes (mm).
     #[arg(long, default_value_t = 40.0)]
     spacing_mm: f64,
     /// Output folder.
     #[arg(long, default_value = "results/cut")]
-    out: PathBuf,
+    pub(crate) out: PathBuf,
     /// Save the whole cut to OUT/checkpoint.bin about every this many minutes of wall time
     /// (0: never), so a long cut stopped part-way can go on with --resume. It is removed when
     /// the cut finishes.
@@ -36,7 +36,9 @@ pub(crate) struct CutArgs {
     /// --resume. The numbers are those of a cut run in one go, to the bit; a checkpoint of
     /// another scene (material, seed, block, any cut setting) is refused.
     #[arg(long)]
-    resume: bool,
+    pub(crate) resume: bool,
+    #[command(flatten)]
+    pub(crate) ensemble: EnsembleArgs,
 }
 
 /// Steps between the points at which a cut may be checkpointed (a few seconds of wall time at
@@ -44,75 +46,144 @@ pub(crate) struct CutArgs {
 const CHECKPOINT_STEPS: u64 = 10_000;
 
 pub(crate) fn run_cut(args: &CutArgs) -> Result<(), Error> {
+    if args.ensemble.given() {
+        return crate::ensemble::run_cut_ensemble(args);
+    }
     let material = args.lcm.material()?;
     let params = args.lcm.params(args.spacing_mm * 1e-3);
     params.validate(
         args.lcm.block_width_mm * 1e-3,
         args.lcm.block_height_mm * 1e-3,
     )?;
-    if !(args.checkpoint_every_min.is_finite()
-        && (0.0..=MAX_CHECKPOINT_MIN).contains(&args.checkpoint_every_min))
-    {
-        return Err(Error::invalid(
-            "--checkpoint-every-min",
-            args.checkpoint_every_min,
-            &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
-        ));
-    }
+    let every = args.checkpoint_interval()?;
     let scene = cut_scene(&material, &params, args.lcm.run.seed, args.lcm.block_mm());
-    let checkpoint = Checkpoint::new(&args.out, scene.clone());
+    let job = CutJob::new(&args.out, params, scene, every);
     let rig = if args.resume {
-        let rig = checkpoint.load(params.sim.threads)?;
+        job.resume(job.params.sim.threads)?
+    } else {
+        job.checkpoint.refuse_to_overwrite()?;
+        let block = args.lcm.block(&material)?;
+        CuttingRig::new(&material, &block, &job.params)?
+    };
+    let started = Instant::now();
+    let bar = spinner("cutting");
+    let mut progress = CutProgress::new(
+        2.0 * job.params.pass().duration_s(),
+        rig.simulation().time_s(),
+    );
+    let result = job.run(rig, &bar, &mut |k, q| progress.report(&bar, k, q));
+    bar.finish_and_clear();
+    print_cut(&result?);
+    print_written(&args.out, started);
+    Ok(())
+}
+
+impl CutArgs {
+    /// The spacing (m).
+    pub(crate) fn spacing_m(&self) -> f64 {
+        self.spacing_mm * 1e-3
+    }
+
+    /// `--checkpoint-every-min` as a wall time, checked.
+    pub(crate) fn checkpoint_interval(&self) -> Result<Duration, Error> {
+        if !(self.checkpoint_every_min.is_finite()
+            && (0.0..=MAX_CHECKPOINT_MIN).contains(&self.checkpoint_every_min))
+        {
+            return Err(Error::invalid(
+                "--checkpoint-every-min",
+                self.checkpoint_every_min,
+                &format!("0 (never) to {MAX_CHECKPOINT_MIN} minutes"),
+            ));
+        }
+        Ok(Duration::from_secs_f64(60.0 * self.checkpoint_every_min))
+    }
+}
+
+/// One cut in its own folder: its settings, the scene it records, its checkpoint. `rockcut
+/// cut` runs one; an ensemble one per member, each exactly the cut `rockcut cut` runs alone.
+pub(crate) struct CutJob {
+    pub(crate) dir: PathBuf,
+    pub(crate) params: LcmParams,
+    pub(crate) scene: serde_json::Value,
+    /// Wall time between checkpoints (zero: none).
+    every: Duration,
+    pub(crate) checkpoint: Checkpoint,
+}
+
+impl CutJob {
+    pub(crate) fn new(
+        dir: &Path,
+        params: LcmParams,
+        scene: serde_json::Value,
+        every: Duration,
+    ) -> Self {
+        CutJob {
+            dir: dir.to_path_buf(),
+            checkpoint: Checkpoint::new(dir, scene.clone()),
+            params,
+            scene,
+            every,
+        }
+    }
+
+    /// The rig of the stopped cut in the folder, on `threads` threads.
+    pub(crate) fn resume(&self, threads: usize) -> Result<CuttingRig, Error> {
+        let rig = self.checkpoint.load(threads)?;
         let at = rig.outputs();
         eprintln!(
             "resuming {}: pass {} of 2, {} steps done, simulated time {:.6} s",
-            checkpoint.state.display(),
+            self.checkpoint.state.display(),
             at.passes.max(1),
             at.steps,
             at.time_s
         );
-        rig
-    } else {
-        checkpoint.refuse_to_overwrite()?;
-        let block = args.lcm.block(&material)?;
-        CuttingRig::new(&material, &block, &params)?
-    };
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    let started = Instant::now();
-    let every = Duration::from_secs_f64(60.0 * args.checkpoint_every_min);
-    let mut last_saved = Instant::now();
-    let bar = spinner("cutting");
-    let mut progress =
-        CutProgress::new(2.0 * params.pass().duration_s(), rig.simulation().time_s());
-    let mut picture_error = None;
-    let run = continue_lcm(rig, &params, CHECKPOINT_STEPS, &mut |event| match event {
-        LcmEvent::Point(k, q) => progress.report(&bar, k, q),
-        LcmEvent::PassDone(k, rig) => {
-            if let Err(e) = write_pass_pictures(&args.out, k, rig) {
-                picture_error.get_or_insert(e);
-            }
-        }
-        LcmEvent::Checkpoint(rig) => {
-            if !every.is_zero() && last_saved.elapsed() >= every {
-                // A checkpoint that cannot be written costs only the ability to resume.
-                if let Err(e) = checkpoint.save(rig) {
-                    bar.suspend(|| eprintln!("warning: no checkpoint saved: {e}"));
-                }
-                last_saved = Instant::now();
-            }
-        }
-    });
-    bar.finish_and_clear();
-    let (result, rig) = run?;
-    if let Some(e) = picture_error {
-        return Err(e);
+        Ok(rig)
     }
-    print_cut(&result);
-    write_cut_files(&args.out, &result, &rig, started.elapsed(), &scene)?;
-    // Last: until every result is written the checkpoint can still finish the cut.
-    checkpoint.remove()?;
-    print_written(&args.out, started);
-    Ok(())
+
+    /// Cuts on from `rig` to the end, saving a checkpoint about every `every` (a warning on
+    /// `bar` if one cannot be written), writes every file of the cut and then removes the
+    /// checkpoint. `on_point` sees each force point.
+    pub(crate) fn run(
+        &self,
+        rig: CuttingRig,
+        bar: &ProgressBar,
+        on_point: &mut dyn FnMut(usize, &ForcePoint),
+    ) -> Result<LcmResult, Error> {
+        std::fs::create_dir_all(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
+        let started = Instant::now();
+        let mut last_saved = Instant::now();
+        let mut picture_error = None;
+        let run = continue_lcm(
+            rig,
+            &self.params,
+            CHECKPOINT_STEPS,
+            &mut |event| match event {
+                LcmEvent::Point(k, q) => on_point(k, q),
+                LcmEvent::PassDone(k, rig) => {
+                    if let Err(e) = write_pass_pictures(&self.dir, k, rig) {
+                        picture_error.get_or_insert(e);
+                    }
+                }
+                LcmEvent::Checkpoint(rig) => {
+                    if !self.every.is_zero() && last_saved.elapsed() >= self.every {
+                        // A checkpoint that cannot be written costs only the ability to resume.
+                        if let Err(e) = self.checkpoint.save(rig) {
+                            bar.suspend(|| eprintln!("warning: no checkpoint saved: {e}"));
+                        }
+                        last_saved = Instant::now();
+                    }
+                }
+            },
+        );
+        let (result, rig) = run?;
+        if let Some(e) = picture_error {
+            return Err(e);
+        }
+        write_cut_files(&self.dir, &result, &rig, started.elapsed(), &self.scene)?;
+        // Last: until every result is written the checkpoint can still finish the cut.
+        self.checkpoint.remove()?;
+        Ok(result)
+    }
 }
 
 /// How far a cut has come, on the spinner and, when stderr is not a terminal (a cut of hours
@@ -250,7 +321,12 @@ pub(crate) fn write_cut_files(
     summary["wall_time_s"] = wall_time.as_secs_f64().into();
     summary["scene"] = scene.clone();
     write_cut_page(dir, result, &summary, wall_time)?;
-    write_file(&dir.join("cut.json"), &to_json(&summary))
+    // Through a temporary name: a cut stopped while writing leaves no half `cut.json`, which
+    // an ensemble resumed would take for a finished member.
+    let partial = dir.join("cut.json.partial");
+    write_file(&partial, &to_json(&summary))?;
+    let path = dir.join("cut.json");
+    std::fs::rename(&partial, &path).map_err(|e| Error::io(&path, e))
 }
 
 /// The longest checkpoint interval accepted (minutes): a week.
@@ -278,7 +354,7 @@ pub(crate) fn cut_scene(
 
 /// The dotted paths of the fields in which `saved` differs from `ours` (a leaf, or a field
 /// missing from one side).
-fn differing_fields(
+pub(crate) fn differing_fields(
     prefix: &str,
     ours: &serde_json::Value,
     saved: &serde_json::Value,
@@ -305,8 +381,8 @@ fn differing_fields(
 
 /// A cut's saved state (`checkpoint.bin`, the rig's bytes) and what it was a cut of
 /// (`checkpoint.json`).
-struct Checkpoint {
-    state: PathBuf,
+pub(crate) struct Checkpoint {
+    pub(crate) state: PathBuf,
     identity_path: PathBuf,
     identity: serde_json::Value,
 }
@@ -342,7 +418,7 @@ impl Checkpoint {
     }
 
     /// A new cut must not overwrite, and at its end delete, a stopped cut's checkpoint.
-    fn refuse_to_overwrite(&self) -> Result<(), Error> {
+    pub(crate) fn refuse_to_overwrite(&self) -> Result<(), Error> {
         if self.state.exists() {
             return Err(Error::invalid(
                 "--out",
@@ -354,7 +430,7 @@ impl Checkpoint {
         Ok(())
     }
 
-    fn load(&self, threads: usize) -> Result<rockcut::rig::CuttingRig, Error> {
+    pub(crate) fn load(&self, threads: usize) -> Result<rockcut::rig::CuttingRig, Error> {
         if !(self.state.exists() && self.identity_path.exists()) {
             return Err(Error::invalid(
                 "--resume",
@@ -385,7 +461,7 @@ impl Checkpoint {
         rockcut::rig::CuttingRig::from_bytes(&read(&self.state)?, threads)
     }
 
-    fn remove(&self) -> Result<(), Error> {
+    pub(crate) fn remove(&self) -> Result<(), Error> {
         for path in [&self.state, &self.identity_path] {
             if path.exists() {
                 std::fs::remove_file(path).map_err(|e| Error::io(path, e))?;

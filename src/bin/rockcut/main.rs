@@ -9,6 +9,7 @@ mod bench;
 mod calibrate;
 mod chips;
 mod cut;
+mod ensemble;
 mod governing;
 mod page;
 mod paper;

@@ -232,22 +232,20 @@ pub(crate) fn write_sweep_page(
     page.write(INDEX)
 }
 
-/// `out/index.html` of `sweep --seeds`: the mean specific energy per spacing, then each seed's
-/// cases linking to their pages under `seed-N/`.
+/// `out/index.html` of `sweep --seeds` (an ensemble): the mean specific energy per spacing,
+/// then each member's cases linking to their pages under its folder (`members`: each one's
+/// label and folder, `seed-N/`).
 pub(crate) fn write_seeds_page(
     out: &Path,
-    seeds: &[u64],
+    members: &[(String, String)],
     sweeps: &[SweepResult],
     means: &[SeedMean],
     optimum: Option<&Optimum>,
     folders: &[String],
     scene: &serde_json::Value,
 ) -> Result<(), Error> {
-    let seed_list: Vec<String> = seeds.iter().map(u64::to_string).collect();
-    let mut page = Page::new(
-        out,
-        &format!("rockcut sweep over seeds {}", seed_list.join(", ")),
-    );
+    let labels: Vec<&str> = members.iter().map(|(label, _)| label.as_str()).collect();
+    let mut page = Page::new(out, &format!("rockcut sweep over {}", labels.join(", ")));
     page.paragraph(&optimum_text(optimum));
     let rows: Vec<Vec<Cell>> = means
         .iter()
@@ -270,17 +268,17 @@ pub(crate) fn write_seeds_page(
         ],
         &rows,
     );
-    for (seed, sweep) in seeds.iter().zip(sweeps) {
-        page.heading(&format!("seed {seed}"));
+    for ((label, member), sweep) in members.iter().zip(sweeps) {
+        page.heading(label);
         let rows: Vec<Vec<Cell>> = sweep
             .cases
             .iter()
             .zip(folders)
-            .map(|(r, f)| case_row(out, r, Some(&format!("seed-{seed}/{f}/{INDEX}"))))
+            .map(|(r, f)| case_row(out, r, Some(&format!("{member}/{f}/{INDEX}"))))
             .collect();
         page.table(&CASE_HEADER, &rows);
         for (r, folder) in sweep.cases.iter().zip(folders) {
-            let prefix = format!("seed-{seed}/{folder}/");
+            let prefix = format!("{member}/{folder}/");
             page.figure(
                 &format!("{prefix}after_pass_2.png"),
                 &format!("s/p {:.2} after pass 2", r.s_over_p),
@@ -290,8 +288,18 @@ pub(crate) fn write_seeds_page(
         }
     }
     page.heading("Files");
-    page.links(&[("seeds.json", "seeds.json")]);
-    page.heading("Settings (the first case's scene; each seed's block, each case's spacing)");
+    let files: Vec<(&str, &str)> = [
+        "seeds.json",
+        "ensemble.json",
+        "ensemble.csv",
+        "specific_energy_ensemble.svg",
+    ]
+    .into_iter()
+    .filter(|f| out.join(f).is_file())
+    .map(|f| (f, f))
+    .collect();
+    page.links(&files);
+    page.heading("Settings (the first case's scene; each member's block, each case's spacing)");
     fields_table(&mut page, scene);
     page.write(INDEX)
 }

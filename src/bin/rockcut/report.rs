@@ -56,6 +56,15 @@ pub(crate) fn print_cut(r: &LcmResult) {
 pub(crate) fn cut_summary(r: &LcmResult) -> serde_json::Value {
     let mut v = without_curves(r);
     if let Some(obj) = v.as_object_mut() {
+        // Each pass's mean force, which an ensemble summarises (a method, so not serialised).
+        if let Some(passes) = obj.get_mut("passes").and_then(|p| p.as_array_mut()) {
+            for (pass, r) in passes.iter_mut().zip(&r.passes) {
+                if let Some(pass) = pass.as_object_mut() {
+                    let mean = r.mean_normal_force_n_per_m();
+                    pass.insert("mean_normal_force_n_per_m".into(), mean.into());
+                }
+            }
+        }
         obj.remove("debris");
         // Each chip's outline goes with the chip below.
         obj.remove("chip_outline_areas_m2");

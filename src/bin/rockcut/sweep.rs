@@ -1,7 +1,8 @@
 //! The `sweep` command: the cut at several spacings (and seeds), and each case's files.
 
-use crate::args::{LcmArgs, checked_seeds};
+use crate::args::{EnsembleArgs, EnsemblePlan, LcmArgs};
 use crate::cut::{cut_scene, write_cut_files, write_pass_pictures};
+use crate::ensemble::{members_json, plot_sweep_ensemble, print_sweep_summary, write_ensemble_csv};
 use crate::page::{write_seeds_page, write_sweep_page};
 use crate::paper::{Table2Row, table2_at};
 use crate::report::{
@@ -9,11 +10,13 @@ use crate::report::{
 };
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use rockcut::ensemble::{CutNumbers, summarise_sweep};
 use rockcut::output::csv::write_csv;
 use rockcut::output::picture::Series;
 use rockcut::rig::CuttingRig;
 use rockcut::scene::lcm::{Chipping, LcmEvent, LcmParams, LcmResult};
-use rockcut::sweep::{CaseObserver, SweepResult, run_sweep};
+use rockcut::stats::{Bootstrap, CONFIDENCE_95};
+use rockcut::sweep::{CaseObserver, SweepResult, run_sweep_cases};
 use rockcut::{Error, Material};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -26,10 +29,12 @@ pub(crate) struct SweepArgs {
     /// Spacings to run (mm), comma-separated. Default: the paper's Table 2 for p = 4 mm.
     #[arg(long, value_delimiter = ',', default_value = "30,40,50,63.5")]
     spacings_mm: Vec<f64>,
-    /// Run the sweep on the blocks of several seeds (comma-separated, at most 32; replaces
-    /// --seed) and take the optimum of the mean specific energy per spacing (`seeds.json`).
-    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
-    seeds: Vec<u64>,
+    /// --seeds, --members, --shifts-mm: the sweep on each member's block (an ensemble; one
+    /// seed alone: the sweep on that block in OUT/seed-N/), the optimum of the mean specific
+    /// energy per spacing (`seeds.json`) and, from two members, the statistics over them
+    /// (`ensemble.json`, docs/ensembles.md).
+    #[command(flatten)]
+    ensemble: EnsembleArgs,
     /// Output folder.
     #[arg(long, default_value = "results/sweep")]
     out: PathBuf,
@@ -37,10 +42,9 @@ pub(crate) struct SweepArgs {
 
 /// A sweep's cases, every one checked before a block is built (which can take a while).
 struct SweepPlan {
-    /// The scene of the first spacing; each case is it at its own spacing, on one thread
-    /// (`sweep_cases`).
-    base: LcmParams,
     spacings: Vec<f64>,
+    /// Each case at its spacing, on one thread (a sweep runs them side by side), its passes
+    /// moved by `--shift-mm`.
     cases: Vec<LcmParams>,
     /// Each case's results folder, named by its spacing.
     folders: Vec<String>,
@@ -51,59 +55,92 @@ impl SweepPlan {
         let folders = case_folders(&args.spacings_mm)?;
         let spacings: Vec<f64> = args.spacings_mm.iter().map(|s| s * 1e-3).collect();
         let base = args.lcm.params(spacings.first().copied().unwrap_or(0.04));
-        base.sim.validate()?; // the worker count; sweep_cases checks each case's own
-        let cases = rockcut::sweep::sweep_cases(
-            &base,
-            &spacings,
-            args.lcm.block_width_mm * 1e-3,
-            args.lcm.block_height_mm * 1e-3,
-        )?;
+        base.sim.validate()?; // the worker count; each case is checked below
+        let cases = Self::cases_at(args, &spacings, args.lcm.shift_mm())?;
         Ok(SweepPlan {
-            base,
             spacings,
             cases,
             folders,
         })
     }
+
+    /// The cases with both passes moved by `shift_mm` from their default place, each
+    /// checked against the block (as `sweep_cases` checks them).
+    fn cases_at(
+        args: &SweepArgs,
+        spacings: &[f64],
+        shift_mm: f64,
+    ) -> Result<Vec<LcmParams>, Error> {
+        if spacings.is_empty() {
+            return Err(Error::invalid(
+                "--spacings-mm",
+                "none",
+                "at least one spacing",
+            ));
+        }
+        let (width_m, height_m) = (
+            args.lcm.block_width_mm * 1e-3,
+            args.lcm.block_height_mm * 1e-3,
+        );
+        spacings
+            .iter()
+            .map(|&s| {
+                let mut case = args.lcm.params_shifted(s, shift_mm);
+                case.sim.threads = 1;
+                case.validate(width_m, height_m)?;
+                Ok(case)
+            })
+            .collect()
+    }
 }
 
-/// `sweep --seeds`: the sweep on each seed's block, then the mean specific energy per spacing.
-fn run_seeded_sweeps(args: &SweepArgs, seeds: &[u64], plan: &SweepPlan) -> Result<(), Error> {
+/// `sweep --seeds/--members/--shifts-mm`: the sweep on each member's block, then the mean
+/// specific energy per spacing and, from two members, the ensemble's statistics.
+fn run_seeded_sweeps(
+    args: &SweepArgs,
+    members: &EnsemblePlan,
+    plan: &SweepPlan,
+) -> Result<(), Error> {
     let material = args.lcm.material()?;
+    // Every member's cases, checked before any block is built.
+    let member_cases = members
+        .shifts_mm
+        .iter()
+        .map(|&shift| SweepPlan::cases_at(args, &plan.spacings, shift))
+        .collect::<Result<Vec<_>, Error>>()?;
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
     let mut sweeps = Vec::new();
     let mut case_files = Vec::new();
-    for &seed in seeds {
+    for ((member, folder), cases) in members
+        .members
+        .iter()
+        .zip(&members.folders)
+        .zip(&member_cases)
+    {
+        let seed = member.seed;
         let block = args.lcm.block_of_seed(&material, seed)?;
         let files = CaseFiles::new(
-            &args.out.join(format!("seed-{seed}")),
+            &args.out.join(folder),
             plan.folders.clone(),
-            case_scenes(&material, &plan.cases, seed, args.lcm.block_mm()),
+            case_scenes(&material, cases, seed, args.lcm.block_mm()),
             None,
         )?;
-        let sweep = with_spinner(&format!("seed {seed}: cutting"), || {
-            run_sweep(
-                &material,
-                &block,
-                &plan.base,
-                &plan.spacings,
-                args.lcm.threads(),
-                &files,
-            )
+        let sweep = with_spinner(&format!("{folder}: cutting"), || {
+            run_sweep_cases(&material, &block, cases, args.lcm.threads(), &files)
         })?;
         case_files.push(files);
-        println!("seed {seed} ({} disks):", block.len());
+        println!("{folder} ({} disks):", block.len());
         for r in &sweep.cases {
             print_cut(r);
         }
         sweeps.push(sweep);
     }
     let means = rockcut::sweep::mean_over_seeds(&sweeps);
-    println!("mean over {} seeds:", args.seeds.len());
+    println!("mean over {} members:", sweeps.len());
     for m in &means {
         println!(
-            "  s/p {:5.2}: {} ({} of {} seeds formed a main chip)",
+            "  s/p {:5.2}: {} ({} of {} members formed a main chip)",
             m.s_over_p,
             m.mean_specific_energy_j_per_m3
                 .map_or("no main chip".into(), |e| format!("{e:.3e} J/m³")),
@@ -116,18 +153,64 @@ fn run_seeded_sweeps(args: &SweepArgs, seeds: &[u64], plan: &SweepPlan) -> Resul
         Some(o) => println!("optimum s/p of the means {:.2} ({})", o.s_over_p, o.method),
         None => println!("no case formed a main chip: no optimum"),
     }
+    let seeds: Vec<u64> = members.members.iter().map(|m| m.seed).collect();
     let summary = serde_json::json!({
-        "seeds": args.seeds,
+        "seeds": seeds,
+        "members": members_json(members),
         "mean": means,
         "optimum": optimum,
         "per_seed": sweeps.iter().map(|s| s.cases.iter().map(cut_summary).collect::<Vec<_>>())
             .collect::<Vec<_>>(),
     });
     write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
-    let scene = cut_scene(&material, &plan.cases[0], seeds[0], args.lcm.block_mm());
+    if members.members.len() > 1 {
+        let numbers: Vec<Vec<CutNumbers>> = sweeps
+            .iter()
+            .map(|s| s.cases.iter().map(CutNumbers::of).collect())
+            .collect();
+        let ensemble = summarise_sweep(&numbers, Bootstrap::DEFAULT)?;
+        print_sweep_summary(members, &ensemble);
+        let json = serde_json::json!({
+            "kind": "sweep",
+            "confidence": CONFIDENCE_95,
+            "members": members_json(members),
+            "cases": ensemble.cases,
+            "optimum_of_means": ensemble.optimum_of_means,
+            "optimum_s_over_p_bootstrap": ensemble.optimum_s_over_p_bootstrap,
+            "per_member": numbers,
+            "scene": cut_scene(&material, &member_cases[0][0], seeds[0], args.lcm.block_mm()),
+        });
+        write_file(&args.out.join("ensemble.json"), &to_json(&json))?;
+        write_ensemble_csv(
+            &args.out.join("ensemble.csv"),
+            &ensemble.cases,
+            Some(&ensemble),
+        )?;
+        plot_sweep_ensemble(&args.out, &ensemble, &numbers, sweeps[0].penetration_m)?;
+    }
+    let scene = cut_scene(
+        &material,
+        &member_cases[0][0],
+        seeds[0],
+        args.lcm.block_mm(),
+    );
+    let labels: Vec<(String, String)> = members
+        .members
+        .iter()
+        .zip(&members.shifts_mm)
+        .zip(&members.folders)
+        .map(|((m, shift), folder)| {
+            let label = if members.shifted {
+                format!("seed {}, shift {shift} mm", m.seed)
+            } else {
+                format!("seed {}", m.seed)
+            };
+            (label, folder.clone())
+        })
+        .collect();
     write_seeds_page(
         &args.out,
-        seeds,
+        &labels,
         &sweeps,
         &means,
         optimum.as_ref(),
@@ -140,12 +223,11 @@ fn run_seeded_sweeps(args: &SweepArgs, seeds: &[u64], plan: &SweepPlan) -> Resul
 
 pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
     let plan = SweepPlan::new(args)?;
-    if !args.seeds.is_empty() {
-        let seeds = checked_seeds(&args.seeds)?;
-        return run_seeded_sweeps(args, &seeds, &plan);
+    if args.ensemble.given() {
+        let members = args.ensemble.plan_or_one_seed(args.lcm.run.seed)?;
+        return run_seeded_sweeps(args, &members, &plan);
     }
     let SweepPlan {
-        base,
         spacings,
         cases,
         folders,
@@ -162,14 +244,7 @@ pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
     let scenes = case_scenes(&material, &cases, args.lcm.run.seed, args.lcm.block_mm());
     let first_scene = scenes[0].clone();
     let files = CaseFiles::new(&args.out, folders.clone(), scenes, Some(&bar))?;
-    let sweep = run_sweep(
-        &material,
-        &block,
-        &base,
-        &spacings,
-        args.lcm.threads(),
-        &files,
-    );
+    let sweep = run_sweep_cases(&material, &block, &cases, args.lcm.threads(), &files);
     bar.finish_and_clear();
     let sweep = sweep?;
     println!(

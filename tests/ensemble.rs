@@ -1,0 +1,271 @@
+//! Ensembles on the command line (docs/ensembles.md), on the coarse 8 × 3.5 cm block of
+//! tests/cli.rs: an ensemble's members are the cuts `rockcut cut` runs alone, to the bit, on
+//! one and on two threads, and its statistics are those of the members' numbers; a stopped
+//! ensemble resumed with `--resume` ends with the numbers of one run in one go; and an
+//! ensemble of no or one member, or with a seed or shift given twice, is refused naming the
+//! flag before anything runs.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rockcut-ensemble-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `rockcut cut` on the coarse block (grains × 2.5, 200× the real disc's rate) at s = 30 mm.
+fn cut(dir: &Path, extra: &[&str], out: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+    c.args([
+        "cut",
+        "--grain-scale",
+        "2.5",
+        "--block-width-mm",
+        "80",
+        "--block-height-mm",
+        "35",
+        "--rate-scale",
+        "200",
+        "--spacing-mm",
+        "30",
+    ])
+    .arg("--specimen-cache")
+    .arg(dir.join("specimens"))
+    .args(extra)
+    .arg("--out")
+    .arg(out);
+    c
+}
+
+fn run(mut c: Command) -> String {
+    let out = c.output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{c:?} failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+/// A cut.json without its wall time (the one field that differs between two runs).
+fn numbers_of(path: &Path) -> serde_json::Value {
+    let mut v = json(path);
+    v.as_object_mut().unwrap().remove("wall_time_s");
+    v
+}
+
+/// The summary of `quantity` in an ensemble.json of a cut.
+fn quantity<'a>(ensemble: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    let found = ensemble["case"]["quantities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|q| q["quantity"] == name);
+    &found.unwrap_or_else(|| panic!("no {name} in ensemble.json"))["summary"]
+}
+
+#[test]
+fn an_ensemble_is_its_members_run_alone_and_resumes_after_a_stop() {
+    let dir = scratch("members");
+    let seeds = [1u64, 2, 3];
+    let alone: Vec<PathBuf> = seeds
+        .iter()
+        .map(|s| {
+            let out = dir.join(format!("alone-{s}"));
+            run(cut(
+                &dir,
+                &["--seed", &s.to_string(), "--threads", "1"],
+                &out,
+            ));
+            out
+        })
+        .collect();
+    let mut ensembles = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.join(format!("ensemble-{threads}"));
+        let stdout = run(cut(&dir, &["--seeds", "1,2,3", "--threads", threads], &out));
+        assert!(
+            stdout.contains("total work") && stdout.contains("n = 3"),
+            "{stdout}"
+        );
+        for (s, a) in seeds.iter().zip(&alone) {
+            assert_eq!(
+                numbers_of(&out.join(format!("seed-{s}/cut.json"))),
+                numbers_of(&a.join("cut.json")),
+                "seed {s} on {threads} threads"
+            );
+        }
+        for f in ["ensemble.csv", "ensemble_work.svg", "ensemble_work.png"] {
+            assert!(out.join(f).is_file(), "{f} missing");
+        }
+        ensembles.push(json(&out.join("ensemble.json")));
+    }
+    assert_eq!(
+        ensembles[0], ensembles[1],
+        "the thread count changed the ensemble"
+    );
+
+    // The statistics are those of the members' own numbers, worked out here again.
+    let e = &ensembles[0];
+    let works: Vec<f64> = alone
+        .iter()
+        .map(|a| {
+            json(&a.join("cut.json"))["total_work_j_per_m"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    let mean = works.iter().sum::<f64>() / 3.0;
+    let sd = (works.iter().map(|w| (w - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    let work = quantity(e, "total_work_j_per_m");
+    assert_eq!(work["n"], 3);
+    assert!((work["mean"].as_f64().unwrap() - mean).abs() <= 1e-9 * mean);
+    assert!((work["std_dev"].as_f64().unwrap() - sd).abs() <= 1e-9 * mean);
+    // t(0.975, 2) = 4.302653 (tables).
+    let half = 4.302_652_73 * sd / 3f64.sqrt();
+    let low = work["ci95"]["low"].as_f64().unwrap();
+    assert!(
+        (low - (mean - half)).abs() <= 1e-6 * mean,
+        "{low} vs {}",
+        mean - half
+    );
+    let max = works.iter().copied().fold(f64::MIN, f64::max);
+    assert_eq!(work["max"].as_f64().unwrap(), max);
+    let chipped = alone
+        .iter()
+        .filter(|a| json(&a.join("cut.json"))["chipping"] == "main_chip")
+        .count();
+    assert_eq!(e["case"]["main_chip"]["successes"], chipped);
+    assert_eq!(e["case"]["main_chip"]["trials"], 3);
+    // Every pass's mean force is written into each member's cut.json and summarised.
+    assert!(
+        quantity(e, "mean_normal_force_pass_2_n_per_m")["mean"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+
+    // Stopped after its first member finished (one thread: members one after another, each
+    // saving a checkpoint every 10 000 steps), then resumed: the uninterrupted numbers.
+    let stopped = dir.join("stopped");
+    let mut child = cut(
+        &dir,
+        &[
+            "--seeds",
+            "1,2,3",
+            "--threads",
+            "1",
+            "--checkpoint-every-min",
+            "0.0001",
+        ],
+        &stopped,
+    );
+    let mut child = child
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let finished = |k: u64| stopped.join(format!("seed-{k}/cut.json")).is_file();
+    while !finished(1) {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the ensemble ended before it was stopped"
+        );
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "no member finished"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !stopped.join("ensemble.json").exists() && !(finished(2) && finished(3)),
+        "the ensemble finished before it was stopped"
+    );
+    // Without --resume, a stopped member's checkpoint is not overwritten.
+    let checkpointed = [2, 3]
+        .iter()
+        .any(|k| stopped.join(format!("seed-{k}/checkpoint.bin")).is_file());
+    if checkpointed {
+        let again = cut(&dir, &["--seeds", "1,2,3", "--threads", "1"], &stopped)
+            .output()
+            .unwrap();
+        assert!(
+            !again.status.success(),
+            "a stopped member's checkpoint was overwritten"
+        );
+        assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+    }
+    let stdout = run(cut(
+        &dir,
+        &["--seeds", "1,2,3", "--threads", "2", "--resume"],
+        &stopped,
+    ));
+    assert!(stdout.contains("n = 3"), "{stdout}");
+    assert_eq!(json(&stopped.join("ensemble.json")), ensembles[0]);
+    for s in seeds {
+        let member = stopped.join(format!("seed-{s}"));
+        assert!(
+            !member.join("checkpoint.bin").exists(),
+            "seed {s} kept its checkpoint"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_ensemble_of_no_or_one_member_or_a_repeated_member_is_refused_naming_the_flag() {
+    let dir = scratch("refused");
+    let out = dir.join("out");
+    for (command, flags, expected) in [
+        ("cut", &["--members", "0"][..], "`--members`: 0"),
+        ("cut", &["--members", "1"][..], "`--members`: 1 member"),
+        ("cut", &["--seeds", "4"][..], "`--seeds`: 1 member"),
+        ("cut", &["--seeds", "1,2,1"][..], "`--seeds`: 1 twice"),
+        (
+            "cut",
+            &["--shifts-mm", "0.2"][..],
+            "`--shifts-mm`: 1 member",
+        ),
+        (
+            "cut",
+            &["--shifts-mm", "0,0.2,0"][..],
+            "`--shifts-mm`: 0 twice",
+        ),
+        ("cut", &["--shifts-mm", "0,80"][..], "`--shifts-mm`: 80"),
+        ("sweep", &["--members", "1"][..], "`--members`: 1 member"),
+        ("sweep", &["--seeds", "2,2"][..], "`--seeds`: 2 twice"),
+    ] {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+        c.args([command, "--grain-scale", "2.5", "--block-width-mm", "80"])
+            .args(["--block-height-mm", "35"])
+            .args(if command == "cut" {
+                ["--spacing-mm", "20"]
+            } else {
+                ["--spacings-mm", "20"]
+            })
+            .arg("--specimen-cache")
+            .arg(dir.join("specimens"))
+            .args(flags)
+            .arg("--out")
+            .arg(&out);
+        let result = c.output().unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        let case = format!("{command} {}", flags.join(" "));
+        assert!(!result.status.success(), "{case}: accepted");
+        assert!(stderr.contains(expected), "{case}: {stderr}");
+        assert!(!dir.join("specimens").exists(), "{case}: a block was built");
+        assert!(!out.exists(), "{case}: the output folder was made");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
