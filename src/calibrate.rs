@@ -172,9 +172,12 @@ pub struct MacroValues {
     pub g_ic_j_per_m2: Real,
 }
 
+/// A macro value's name and getter.
+type MacroField = (&'static str, fn(&MacroValues) -> Real);
+
 impl MacroValues {
     /// Each value's name and getter, in the order of [`MacroValues::from_fn`].
-    const FIELDS: [(&'static str, fn(&MacroValues) -> Real); 6] = [
+    const FIELDS: [MacroField; 6] = [
         ("ucs_pa", |v| v.ucs_pa),
         ("tensile_strength_pa", |v| v.tensile_strength_pa),
         ("youngs_modulus_pa", |v| v.youngs_modulus_pa),

@@ -18,6 +18,12 @@ fn scratch(name: &str) -> PathBuf {
 
 /// `rockcut cut` on the coarse block (grains × 2.5, 200× the real disc's rate) at s = 30 mm.
 fn cut(dir: &Path, extra: &[&str], out: &Path) -> Command {
+    cut_at_rate("200", dir, extra, out)
+}
+
+/// `cut` at the loading-rate scale `rate` (50: about 33 000 steps, so a member saves
+/// checkpoints, one every 10 000 steps).
+fn cut_at_rate(rate: &str, dir: &Path, extra: &[&str], out: &Path) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
     c.args([
         "cut",
@@ -28,7 +34,7 @@ fn cut(dir: &Path, extra: &[&str], out: &Path) -> Command {
         "--block-height-mm",
         "35",
         "--rate-scale",
-        "200",
+        rate,
         "--spacing-mm",
         "30",
     ])
@@ -73,7 +79,7 @@ fn quantity<'a>(ensemble: &'a serde_json::Value, name: &str) -> &'a serde_json::
 }
 
 #[test]
-fn an_ensemble_is_its_members_run_alone_and_resumes_after_a_stop() {
+fn an_ensemble_is_its_members_run_alone_on_one_and_two_threads() {
     let dir = scratch("members");
     let seeds = [1u64, 2, 3];
     let alone: Vec<PathBuf> = seeds
@@ -153,29 +159,39 @@ fn an_ensemble_is_its_members_run_alone_and_resumes_after_a_stop() {
             > 0.0
     );
 
-    // Stopped after its first member finished (one thread: members one after another, each
-    // saving a checkpoint every 10 000 steps), then resumed: the uninterrupted numbers.
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_stopped_ensemble_resumed_ends_with_the_numbers_of_one_run() {
+    let dir = scratch("resume");
+    // A rate at which a member runs long enough to save checkpoints.
+    let cut = |extra: &[&str], out: &Path| cut_at_rate("50", &dir, extra, out);
+    let whole = dir.join("whole");
+    run(cut(&["--seeds", "1,2", "--threads", "2"], &whole));
+    let whole = json(&whole.join("ensemble.json"));
+
+    // One thread: the members run one after another, each saving a checkpoint every 10 000
+    // steps. Stopped once one member has finished and another has saved a checkpoint.
     let stopped = dir.join("stopped");
-    let mut child = cut(
-        &dir,
-        &[
-            "--seeds",
-            "1,2,3",
-            "--threads",
-            "1",
-            "--checkpoint-every-min",
-            "0.0001",
-        ],
-        &stopped,
-    );
-    let mut child = child
+    let flags = [
+        "--seeds",
+        "1,2",
+        "--threads",
+        "1",
+        "--checkpoint-every-min",
+        "0.0001",
+    ];
+    let mut child = cut(&flags, &stopped)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
+    let file = |k: u64, name: &str| stopped.join(format!("seed-{k}/{name}")).is_file();
     let started = Instant::now();
-    let finished = |k: u64| stopped.join(format!("seed-{k}/cut.json")).is_file();
-    while !finished(1) {
+    while !((file(1, "cut.json") && file(2, "checkpoint.bin"))
+        || (file(2, "cut.json") && file(1, "checkpoint.bin")))
+    {
         assert!(
             child.try_wait().unwrap().is_none(),
             "the ensemble ended before it was stopped"
@@ -184,41 +200,31 @@ fn an_ensemble_is_its_members_run_alone_and_resumes_after_a_stop() {
             started.elapsed() < Duration::from_secs(120),
             "no member finished"
         );
-        std::thread::sleep(Duration::from_millis(5));
+        std::thread::sleep(Duration::from_millis(2));
     }
     child.kill().unwrap();
     child.wait().unwrap();
+    assert!(!stopped.join("ensemble.json").exists(), "it had finished");
+    // Without --resume, the stopped member's checkpoint is not overwritten.
+    let again = cut(&flags, &stopped).output().unwrap();
     assert!(
-        !stopped.join("ensemble.json").exists() && !(finished(2) && finished(3)),
-        "the ensemble finished before it was stopped"
+        !again.status.success(),
+        "a stopped member's checkpoint was overwritten"
     );
-    // Without --resume, a stopped member's checkpoint is not overwritten.
-    let checkpointed = [2, 3]
-        .iter()
-        .any(|k| stopped.join(format!("seed-{k}/checkpoint.bin")).is_file());
-    if checkpointed {
-        let again = cut(&dir, &["--seeds", "1,2,3", "--threads", "1"], &stopped)
-            .output()
-            .unwrap();
-        assert!(
-            !again.status.success(),
-            "a stopped member's checkpoint was overwritten"
-        );
-        assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
-    }
-    let stdout = run(cut(
-        &dir,
-        &["--seeds", "1,2,3", "--threads", "2", "--resume"],
-        &stopped,
-    ));
-    assert!(stdout.contains("n = 3"), "{stdout}");
-    assert_eq!(json(&stopped.join("ensemble.json")), ensembles[0]);
-    for s in seeds {
-        let member = stopped.join(format!("seed-{s}"));
-        assert!(
-            !member.join("checkpoint.bin").exists(),
-            "seed {s} kept its checkpoint"
-        );
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+    // Resumed on another thread count: the finished member is read, the other resumed.
+    let mut resumed = cut(&["--seeds", "1,2", "--threads", "2", "--resume"], &stopped);
+    let out = resumed.output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("1 of 2 members finished before"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("resuming"), "{stderr}");
+    assert_eq!(json(&stopped.join("ensemble.json")), whole);
+    for s in [1, 2] {
+        assert!(!file(s, "checkpoint.bin"), "seed {s} kept its checkpoint");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

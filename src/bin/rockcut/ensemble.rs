@@ -206,22 +206,29 @@ pub(crate) fn members_json(plan: &EnsemblePlan) -> serde_json::Value {
         .collect()
 }
 
-/// "1234.5 ± 56.7 J/m (95 %, n = 4)" of a quantity scaled by `scale` into `unit`.
-fn mean_pm(case: &CaseEnsemble, quantity: &str, scale: f64, unit: &str) -> String {
+/// "1234.5 ± 56.7 J/m (95 %, n = 4)" of a quantity scaled by `scale` into `unit`, with
+/// `decimals` digits after the point.
+fn mean_pm(
+    case: &CaseEnsemble,
+    quantity: &str,
+    (scale, decimals): (f64, usize),
+    unit: &str,
+) -> String {
     let Some(q) = case.quantity(quantity) else {
         return "not measured".into();
     };
     match q.summary {
         None => "no member has a value".into(),
         Some(s) => {
-            let half = s.ci95.map_or("no interval".into(), |ci| {
-                format!("{:.4}", ci.half_width() * scale)
-            });
-            format!(
-                "{:.4} ± {half} {unit} (95 %, n = {})",
-                s.spread.mean * scale,
-                s.spread.n
-            )
+            let mean = s.spread.mean * scale;
+            match s.ci95 {
+                Some(ci) => format!(
+                    "{mean:.decimals$} ± {:.decimals$} {unit} (95 %, n = {})",
+                    ci.half_width() * scale,
+                    s.spread.n
+                ),
+                None => format!("{mean:.decimals$} {unit} (n = 1: no interval)"),
+            }
         }
     }
 }
@@ -240,7 +247,7 @@ pub(crate) fn print_case_summary(plan: &EnsemblePlan, case: &CaseEnsemble) {
 fn print_case_lines(case: &CaseEnsemble) {
     println!(
         "  total work {}",
-        mean_pm(case, "total_work_j_per_m", 1.0, "J/m")
+        mean_pm(case, "total_work_j_per_m", (1.0, 1), "J/m")
     );
     for k in [1, 2] {
         println!(
@@ -248,14 +255,14 @@ fn print_case_lines(case: &CaseEnsemble) {
             mean_pm(
                 case,
                 &format!("peak_normal_force_pass_{k}_n_per_m"),
-                1e-3,
+                (1e-3, 1),
                 "kN/m"
             )
         );
     }
     println!(
         "  specific energy {} over the members with a main chip",
-        mean_pm(case, "specific_energy_j_per_m3", 1e-6, "MJ/m³")
+        mean_pm(case, "specific_energy_j_per_m3", (1e-6, 2), "MJ/m³")
     );
     let m = case.main_chip;
     println!(
@@ -368,7 +375,7 @@ pub(crate) fn write_ensemble_csv(
 }
 
 /// `ensemble_work.svg/.png`: each member's work (pass 1, pass 2, total) against its number,
-/// and right of them, at N + 1, each mean with its 95 % interval.
+/// and right of them, around N + 1, each mean with its 95 % interval.
 fn plot_member_work(out: &Path, numbers: &[CutNumbers], case: &CaseEnsemble) -> Result<(), Error> {
     let kj = 1e-3;
     let per_member = |get: &dyn Fn(&CutNumbers) -> f64| -> Vec<(f64, f64)> {
@@ -382,17 +389,20 @@ fn plot_member_work(out: &Path, numbers: &[CutNumbers], case: &CaseEnsemble) -> 
     let pass2 = per_member(&|c| c.passes[1].work_j_per_m);
     let total = per_member(&|c| c.total_work_j_per_m);
     let at = (numbers.len() + 1) as f64;
-    let mean_of = |name: &str| -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    // A mean's point at N + 1 and its interval's ends.
+    type Point = Vec<(f64, f64)>;
+    let mean_of = |name: &str, offset: f64| -> (Point, Point) {
         let s = case.quantity(name).and_then(|q| q.summary);
         let point = s.map_or(f64::NAN, |s| s.spread.mean * kj);
         let bar = s
             .and_then(|s| s.ci95)
             .map_or((f64::NAN, f64::NAN), |c| (c.low * kj, c.high * kj));
-        (vec![(at, point)], vec![bar])
+        (vec![(at + offset, point)], vec![bar])
     };
-    let (m1, b1) = mean_of("work_pass_1_j_per_m");
-    let (m2, b2) = mean_of("work_pass_2_j_per_m");
-    let (mt, bt) = mean_of("total_work_j_per_m");
+    // Side by side around N + 1, so the three bars do not hide each other.
+    let (m1, b1) = mean_of("work_pass_1_j_per_m", -0.15);
+    let (m2, b2) = mean_of("work_pass_2_j_per_m", 0.0);
+    let (mt, bt) = mean_of("total_work_j_per_m", 0.15);
     let series = [
         Series::dots("pass 1: members", &pass1).coloured(0),
         Series::error_bars("pass 1: mean, 95 % interval", &m1, &b1).coloured(0),
@@ -457,10 +467,11 @@ pub(crate) fn plot_sweep_ensemble(
         .filter(|c| c.chipping == rockcut::scene::lcm::Chipping::MainChip)
         .filter_map(|c| c.specific_energy_j_per_m3.map(|e| (c.s_over_p, e * mj)))
         .collect();
+    // The members first, so the means are drawn over them.
     let mut series = vec![
-        Series::error_bars("mean, 95 % interval", &means, &bars).coloured(0),
-        Series::line("95 % band of the mean", &band).coloured(0),
         Series::dots("each member (main chip)", &members).coloured(7),
+        Series::error_bars("mean, 95 % interval", &means, &bars).coloured(0),
+        Series::line("95 % band of the mean", &band).coloured(9),
     ];
     if !grooves.is_empty() {
         series.push(
