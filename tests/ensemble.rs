@@ -230,6 +230,94 @@ fn a_stopped_ensemble_resumed_ends_with_the_numbers_of_one_run() {
 }
 
 #[test]
+fn a_sweep_ensemble_over_seeds_and_shifts_summarises_its_members_cuts() {
+    let dir = scratch("sweep");
+    let out = dir.join("sweep");
+    let mut sweep = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+    sweep
+        .args(["sweep", "--grain-scale", "2.5", "--block-width-mm", "80"])
+        .args(["--block-height-mm", "35", "--rate-scale", "200"])
+        .arg("--specimen-cache")
+        .arg(dir.join("specimens"))
+        .args([
+            "--seeds",
+            "1,2",
+            "--shifts-mm",
+            "0,0.5",
+            "--spacings-mm",
+            "20,30",
+        ])
+        .args(["--threads", "2", "--out"])
+        .arg(&out);
+    let stdout = run(sweep);
+    assert!(stdout.contains("bootstrap interval"), "{stdout}");
+    let folders = [
+        "seed-1-shift-0mm",
+        "seed-1-shift-0.5mm",
+        "seed-2-shift-0mm",
+        "seed-2-shift-0.5mm",
+    ];
+    // A shifted member's case is the cut run alone with --shift-mm.
+    let alone = dir.join("alone");
+    run(cut(&dir, &["--seed", "2", "--shift-mm", "0.5"], &alone));
+    assert_eq!(
+        numbers_of(&out.join("seed-2-shift-0.5mm/s30mm/cut.json")),
+        numbers_of(&alone.join("cut.json"))
+    );
+    let e = json(&out.join("ensemble.json"));
+    assert_eq!(e["kind"], "sweep");
+    let cases = e["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 2);
+    for (case, folder) in cases.iter().zip(["s20mm", "s30mm"]) {
+        assert_eq!(case["members"], 4);
+        // The mean specific energy over the members with a main chip, from their cut.json.
+        let energies: Vec<f64> = folders
+            .iter()
+            .map(|m| json(&out.join(format!("{m}/{folder}/cut.json"))))
+            .filter(|c| c["chipping"] == "main_chip")
+            .map(|c| c["specific_energy_j_per_m3"].as_f64().unwrap())
+            .collect();
+        let q = case["quantities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|q| q["quantity"] == "specific_energy_j_per_m3")
+            .unwrap();
+        assert_eq!(q["members_with_value"], energies.len());
+        assert_eq!(case["main_chip"]["successes"], energies.len());
+        if let Some(mean) = q["summary"]["mean"].as_f64() {
+            let expected = energies.iter().sum::<f64>() / energies.len() as f64;
+            assert!((mean - expected).abs() <= 1e-9 * expected, "{folder}");
+        } else {
+            assert!(energies.is_empty(), "{folder}: no summary of {energies:?}");
+        }
+    }
+    let boot = &e["optimum_s_over_p_bootstrap"];
+    assert_eq!(
+        (boot["resamples"].as_u64(), boot["seed"].as_u64()),
+        (Some(2000), Some(1))
+    );
+    assert!(boot["defined"].as_u64().unwrap() <= 2000);
+    if let (Some(low), Some(high)) = (
+        boot["interval"]["low"].as_f64(),
+        boot["interval"]["high"].as_f64(),
+    ) {
+        // Optima of the means lie among the sweep's spacings' s/p range.
+        assert!(
+            5.0 - 1e-9 <= low && low <= high && high <= 7.5 + 1e-9,
+            "{boot}"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("ensemble.csv")).unwrap();
+    assert!(
+        csv.lines().any(|l| l.starts_with(",,optimum_s_over_p,4,")),
+        "{csv}"
+    );
+    assert!(out.join("specific_energy_ensemble.png").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn an_ensemble_of_no_or_one_member_or_a_repeated_member_is_refused_naming_the_flag() {
     let dir = scratch("refused");
     let out = dir.join("out");
