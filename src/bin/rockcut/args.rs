@@ -202,7 +202,8 @@ pub(crate) fn checked_seeds(seeds: &[u64]) -> Result<Vec<u64>, Error> {
 pub(crate) struct EnsembleArgs {
     /// Cut the blocks of these seeds (comma-separated, each once, at most 32; replaces
     /// --seed): an ensemble whose members differ by the packing. Each member's files go to
-    /// OUT/seed-N/, and the statistics over them to OUT/ensemble.json and ensemble.csv.
+    /// OUT/seed-N/, and the statistics over them to OUT/ensemble.json and ensemble.csv
+    /// (docs/ensembles.md). A sweep on one seed alone is the plain sweep in OUT/seed-N/.
     #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
     pub(crate) seeds: Vec<u64>,
     /// An ensemble of the blocks of seeds 1 to N (2 to 32; with --shifts-mm, 1 to 32).
@@ -210,11 +211,13 @@ pub(crate) struct EnsembleArgs {
     pub(crate) members: Option<u64>,
     /// Cut each seed's block with both passes moved sideways by each of these shifts (mm,
     /// comma-separated, each once): members that differ by less than a grain on one packing
-    /// (its chaos, not the packing's scatter). Folders OUT/seed-N-shift-Xmm/.
+    /// (its chaos, not the packing's scatter). Folders OUT/seed-N-shift-Xmm/ (a negative
+    /// shift: seed-N-shift-minus-Xmm/).
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        // A list such as `-0.3,0.3` is a value, not a flag.
+        allow_hyphen_values = true,
         conflicts_with = "shift_mm"
     )]
     pub(crate) shifts_mm: Vec<f64>,
@@ -308,8 +311,11 @@ impl EnsembleArgs {
             .iter()
             .zip(&member_shifts_mm)
             .map(|(m, s)| {
-                if shifted {
-                    format!("seed-{}-shift-{s}mm", m.seed)
+                if shifted && *s < 0.0 {
+                    format!("seed-{}-shift-minus-{}mm", m.seed, -s)
+                } else if shifted {
+                    // `+ 0.0` writes −0 as 0.
+                    format!("seed-{}-shift-{}mm", m.seed, s + 0.0)
                 } else {
                     format!("seed-{}", m.seed)
                 }
