@@ -11,7 +11,7 @@ use crate::stats::{
     Bootstrap, BootstrapInterval, CONFIDENCE_95, Proportion, Summary, bootstrap_percentile,
     wilson_interval,
 };
-use crate::sweep::{Optimum, mean_of_points, optimum_of};
+use crate::sweep::{Optimum, SeedMean, mean_of_points, optimum_of_means};
 use serde::{Deserialize, Serialize};
 
 /// The most members an ensemble takes.
@@ -99,6 +99,8 @@ pub struct CutNumbers {
     pub chip_outline_area_m2: Real,
     pub main_chip_area_m2: Option<Real>,
     pub main_chip_outline_area_m2: Option<Real>,
+    /// Intact bonds still tying the main chip to the block (0: loose; a hinged slab: more).
+    pub main_chip_neck_bonds: Option<usize>,
     pub specific_energy_j_per_m3: Option<Real>,
     pub specific_energy_outline_j_per_m3: Option<Real>,
 }
@@ -125,6 +127,7 @@ impl CutNumbers {
             chip_outline_area_m2: r.chip_outline_area_m2,
             main_chip_area_m2: r.main_chip_area_m2,
             main_chip_outline_area_m2: r.main_chip_outline_area_m2,
+            main_chip_neck_bonds: r.main_chip_neck_bonds,
             specific_energy_j_per_m3: r.specific_energy_j_per_m3,
             specific_energy_outline_j_per_m3: r.specific_energy_outline_j_per_m3,
         }
@@ -147,7 +150,8 @@ impl CutNumbers {
         Ok(numbers)
     }
 
-    fn main_chip(&self) -> bool {
+    /// Whether the cut formed a main chip between the grooves.
+    pub fn main_chip(&self) -> bool {
         self.chipping == Chipping::MainChip
     }
 
@@ -344,14 +348,20 @@ pub fn summarise_sweep(members: &[Vec<CutNumbers>], bootstrap: Bootstrap) -> Res
     })
 }
 
+/// The mean specific energy per spacing over the members' sweeps, over the members that
+/// formed a main chip there. One block's specific energy scatters by ~20 % (a cut is
+/// chaotic), so an optimum means something only over several.
+pub fn seed_means(members: &[Vec<CutNumbers>]) -> Vec<SeedMean> {
+    let points: Vec<Vec<(Real, Option<Real>)>> = members
+        .iter()
+        .map(|m| m.iter().map(CutNumbers::point).collect())
+        .collect();
+    mean_of_points(&points)
+}
+
 /// The optimum of the mean specific energy per spacing over the members' points.
 fn optimum_of_means_of(sample: &[&Vec<(Real, Option<Real>)>]) -> Option<Optimum> {
-    let means = mean_of_points(sample);
-    let points: Vec<(Real, Option<Real>)> = means
-        .iter()
-        .map(|m| (m.s_over_p, m.mean_specific_energy_j_per_m3))
-        .collect();
-    optimum_of(&points)
+    optimum_of_means(&mean_of_points(sample))
 }
 
 #[cfg(test)]
@@ -380,6 +390,7 @@ mod tests {
             chip_outline_area_m2: chip.unwrap_or(1e-5),
             main_chip_area_m2: chip,
             main_chip_outline_area_m2: chip,
+            main_chip_neck_bonds: chip.map(|_| 0),
             specific_energy_j_per_m3: chip.map(|a| work / a),
             specific_energy_outline_j_per_m3: chip.map(|a| work / a),
         }

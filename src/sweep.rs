@@ -163,25 +163,6 @@ pub struct SeedMean {
     pub seeds: usize,
 }
 
-/// The mean specific energy per spacing over sweeps of the same spacings on different seeds.
-/// One specimen's specific energy scatters by ~20 % (a cut is chaotic, `docs/fmu.md`), so an
-/// optimum means something only over several.
-pub fn mean_over_seeds(sweeps: &[SweepResult]) -> Vec<SeedMean> {
-    let per_seed: Vec<Vec<(Real, Option<Real>)>> = sweeps
-        .iter()
-        .map(|s| {
-            s.cases
-                .iter()
-                .map(|c| {
-                    let chipped = c.chipping == Chipping::MainChip;
-                    (c.s_over_p, c.specific_energy_j_per_m3.filter(|_| chipped))
-                })
-                .collect()
-        })
-        .collect();
-    mean_of_points(&per_seed)
-}
-
 /// The mean of each spacing's specific energies over the seeds (`None`: no main chip).
 pub(crate) fn mean_of_points<P: AsRef<[(Real, Option<Real>)]>>(per_seed: &[P]) -> Vec<SeedMean> {
     let Some(first) = per_seed.first().map(AsRef::as_ref) else {

@@ -233,23 +233,27 @@ fn a_stopped_ensemble_resumed_ends_with_the_numbers_of_one_run() {
 fn a_sweep_ensemble_over_seeds_and_shifts_summarises_its_members_cuts() {
     let dir = scratch("sweep");
     let out = dir.join("sweep");
-    let mut sweep = Command::new(env!("CARGO_BIN_EXE_rockcut"));
-    sweep
-        .args(["sweep", "--grain-scale", "2.5", "--block-width-mm", "80"])
-        .args(["--block-height-mm", "35", "--rate-scale", "200"])
-        .arg("--specimen-cache")
-        .arg(dir.join("specimens"))
-        .args([
-            "--seeds",
-            "1,2",
-            "--shifts-mm",
-            "0,0.5",
-            "--spacings-mm",
-            "20,30",
-        ])
-        .args(["--threads", "2", "--out"])
-        .arg(&out);
-    let stdout = run(sweep);
+    let sweep = |extra: &[&str]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+        c.args(["sweep", "--grain-scale", "2.5", "--block-width-mm", "80"])
+            .args(["--block-height-mm", "35", "--rate-scale", "200"])
+            .arg("--specimen-cache")
+            .arg(dir.join("specimens"))
+            .args([
+                "--seeds",
+                "1,2",
+                "--shifts-mm",
+                "0,0.5",
+                "--spacings-mm",
+                "20,30",
+            ])
+            .args(["--threads", "2"])
+            .args(extra)
+            .arg("--out")
+            .arg(&out);
+        c
+    };
+    let stdout = run(sweep(&[]));
     assert!(stdout.contains("bootstrap interval"), "{stdout}");
     let folders = [
         "seed-1-shift-0mm",
@@ -314,6 +318,19 @@ fn a_sweep_ensemble_over_seeds_and_shifts_summarises_its_members_cuts() {
         "{csv}"
     );
     assert!(out.join("specific_energy_ensemble.png").is_file());
+
+    // As if stopped before one case of one member finished: --resume reads the finished
+    // cases back, cuts that one again, and ends with the same numbers.
+    let seeds_json = json(&out.join("seeds.json"));
+    std::fs::remove_file(out.join("seed-2-shift-0.5mm/s30mm/cut.json")).unwrap();
+    let stdout = run(sweep(&["--resume"]));
+    assert!(
+        stdout.contains("seed-1-shift-0mm: every case finished before"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("seed-2-shift-0.5mm ("), "{stdout}");
+    assert_eq!(json(&out.join("ensemble.json")), e);
+    assert_eq!(json(&out.join("seeds.json")), seeds_json);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -7,6 +7,7 @@ use crate::report::{
 };
 use clap::Args;
 use indicatif::ProgressBar;
+use rockcut::ensemble::CutNumbers;
 use rockcut::output::picture::{self, Series};
 use rockcut::output::{csv::write_csv, vtk};
 use rockcut::rig::CuttingRig;
@@ -73,7 +74,7 @@ pub(crate) fn run_cut(args: &CutArgs) -> Result<(), Error> {
     );
     let result = job.run(rig, &bar, &mut |k, q| progress.report(&bar, k, q));
     bar.finish_and_clear();
-    print_cut(&result?);
+    print_cut(&CutNumbers::of(&result?));
     print_written(&args.out, started);
     Ok(())
 }

@@ -140,38 +140,54 @@ fn start_of(job: &CutJob, resume: bool) -> Result<Start, Error> {
         job.checkpoint.refuse_to_overwrite()?;
         return Ok(Start::Fresh);
     }
-    let done = job.dir.join("cut.json");
-    if done.is_file() {
-        let text = std::fs::read_to_string(&done).map_err(|e| Error::io(&done, e))?;
-        let what = done.display().to_string();
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Parse {
-            what: what.clone(),
-            detail: e.to_string(),
-        })?;
-        let mut differing = Vec::new();
-        let saved = value.get("scene").cloned().unwrap_or_default();
-        differing_fields("", &job.scene, &saved, &mut differing);
-        if !differing.is_empty() {
-            return Err(Error::invalid(
-                "--resume",
-                &what,
-                &format!(
-                    "a finished member of this ensemble; it was cut with another {}",
-                    differing.join(", ")
-                ),
-            ));
-        }
+    if let Some((numbers, _)) = finished_cut(&job.dir, &job.scene)? {
         // A stop between its last file and its checkpoint's removal leaves both.
         job.checkpoint.remove()?;
-        return Ok(Start::Finished(Box::new(CutNumbers::from_json(
-            &what, &value,
-        )?)));
+        return Ok(Start::Finished(Box::new(numbers)));
     }
     Ok(if job.checkpoint.state.exists() {
         Start::Resume
     } else {
         Start::Fresh
     })
+}
+
+/// The numbers of the finished cut in `dir` (its `cut.json`) and that file without its wall
+/// time and scene (what `cut_summary` gives), if there is one; a finished cut of another
+/// scene is refused (`--resume`) with the settings that differ.
+pub(crate) fn finished_cut(
+    dir: &Path,
+    scene: &serde_json::Value,
+) -> Result<Option<(CutNumbers, serde_json::Value)>, Error> {
+    let done = dir.join("cut.json");
+    if !done.is_file() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&done).map_err(|e| Error::io(&done, e))?;
+    let what = done.display().to_string();
+    let mut value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Parse {
+        what: what.clone(),
+        detail: e.to_string(),
+    })?;
+    let mut differing = Vec::new();
+    let saved = value.get("scene").cloned().unwrap_or_default();
+    differing_fields("", scene, &saved, &mut differing);
+    if !differing.is_empty() {
+        return Err(Error::invalid(
+            "--resume",
+            &what,
+            &format!(
+                "a finished member of this ensemble; it was cut with another {}",
+                differing.join(", ")
+            ),
+        ));
+    }
+    let numbers = CutNumbers::from_json(&what, &value)?;
+    if let Some(obj) = value.as_object_mut() {
+        obj.remove("scene");
+        obj.remove("wall_time_s");
+    }
+    Ok(Some((numbers, value)))
 }
 
 /// A member started afresh must not keep an earlier run's `cut.json`, which would mark it

@@ -2,6 +2,7 @@
 //! the pictures and charts of the run's folder (`rockcut::output::html` writes the markup).
 
 use rockcut::Error;
+use rockcut::ensemble::CutNumbers;
 use rockcut::output::html::{Cell, Page};
 use rockcut::scene::lcm::LcmResult;
 use rockcut::sweep::{Optimum, SeedMean, SweepResult};
@@ -27,7 +28,7 @@ const CASE_HEADER: [&str; 10] = [
 
 /// A case's numbers; the spacing links to `link` (the case's own page) when that exists
 /// under `dir`.
-fn case_row(dir: &Path, r: &LcmResult, link: Option<&str>) -> Vec<Cell> {
+fn case_row(dir: &Path, r: &CutNumbers, link: Option<&str>) -> Vec<Cell> {
     let spacing = format!("{:.1}", 1e3 * r.spacing_m);
     let first = match link {
         Some(href) if dir.join(href).is_file() => Cell::Link {
@@ -160,7 +161,10 @@ pub(crate) fn write_cut_page(
         "Two disc-cutter passes; energies and forces per metre of depth (2D). Wall time {:.0} s.",
         wall_time.as_secs_f64()
     ));
-    page.table(&CASE_HEADER, &[case_row(dir, result, None)]);
+    page.table(
+        &CASE_HEADER,
+        &[case_row(dir, &CutNumbers::of(result), None)],
+    );
     case_figures(&mut page, "", false);
     page.heading("Files");
     page.links(&[
@@ -203,7 +207,7 @@ pub(crate) fn write_sweep_page(
         .cases
         .iter()
         .zip(folders)
-        .map(|(r, f)| case_row(out, r, Some(&format!("{f}/{INDEX}"))))
+        .map(|(r, f)| case_row(out, &CutNumbers::of(r), Some(&format!("{f}/{INDEX}"))))
         .collect();
     page.table(&CASE_HEADER, &rows);
     page.figure(
@@ -238,7 +242,7 @@ pub(crate) fn write_sweep_page(
 pub(crate) fn write_seeds_page(
     out: &Path,
     members: &[(String, String)],
-    sweeps: &[SweepResult],
+    sweeps: &[Vec<CutNumbers>],
     means: &[SeedMean],
     optimum: Option<&Optimum>,
     folders: &[String],
@@ -264,20 +268,27 @@ pub(crate) fn write_seeds_page(
         &[
             "s/p",
             "mean specific energy (J/m³)",
-            "seeds with a main chip",
+            "members with a main chip",
         ],
         &rows,
     );
+    if out.join("specific_energy_ensemble.png").is_file() {
+        page.figure(
+            "specific_energy_ensemble.png",
+            "mean specific energy against s/p with its 95 % interval",
+            "specific_energy_ensemble.svg",
+            false,
+        );
+    }
     for ((label, member), sweep) in members.iter().zip(sweeps) {
         page.heading(label);
         let rows: Vec<Vec<Cell>> = sweep
-            .cases
             .iter()
             .zip(folders)
             .map(|(r, f)| case_row(out, r, Some(&format!("{member}/{f}/{INDEX}"))))
             .collect();
         page.table(&CASE_HEADER, &rows);
-        for (r, folder) in sweep.cases.iter().zip(folders) {
+        for (r, folder) in sweep.iter().zip(folders) {
             let prefix = format!("{member}/{folder}/");
             page.figure(
                 &format!("{prefix}after_pass_2.png"),

@@ -2,6 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rockcut::Error;
+use rockcut::ensemble::CutNumbers;
 use rockcut::output::picture::{self, Series};
 use rockcut::scene::lcm::LcmResult;
 use std::path::Path;
@@ -27,7 +28,8 @@ pub(crate) fn bonds(n: usize) -> String {
     format!("{n} bond{}", if n == 1 { "" } else { "s" })
 }
 
-pub(crate) fn print_cut(r: &LcmResult) {
+/// One case's line: its works, peak forces, chip areas and specific energy.
+pub(crate) fn print_cut(r: &CutNumbers) {
     let se = match (r.specific_energy_j_per_m3, r.main_chip_neck_bonds) {
         (Some(e), Some(neck)) if neck > 0 => {
             format!(

@@ -2,7 +2,9 @@
 
 use crate::args::{EnsembleArgs, EnsemblePlan, LcmArgs};
 use crate::cut::{cut_scene, write_cut_files, write_pass_pictures};
-use crate::ensemble::{members_json, plot_sweep_ensemble, print_sweep_summary, write_ensemble_csv};
+use crate::ensemble::{
+    finished_cut, members_json, plot_sweep_ensemble, print_sweep_summary, write_ensemble_csv,
+};
 use crate::page::{write_seeds_page, write_sweep_page};
 use crate::paper::{Table2Row, table2_at};
 use crate::report::{
@@ -10,7 +12,7 @@ use crate::report::{
 };
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use rockcut::ensemble::{CutNumbers, summarise_sweep};
+use rockcut::ensemble::{CutNumbers, seed_means, summarise_sweep};
 use rockcut::output::csv::write_csv;
 use rockcut::output::picture::Series;
 use rockcut::rig::CuttingRig;
@@ -35,6 +37,11 @@ pub(crate) struct SweepArgs {
     /// (`ensemble.json`, docs/ensembles.md).
     #[command(flatten)]
     ensemble: EnsembleArgs,
+    /// With --seeds, --members or --shifts-mm: go on with a stopped run. The cases that
+    /// finished (their cut.json, of the same scene) are read back, not cut again; the others
+    /// are cut from the start (a sweep's cases keep no checkpoint).
+    #[arg(long)]
+    resume: bool,
     /// Output folder.
     #[arg(long, default_value = "results/sweep")]
     out: PathBuf,
@@ -110,7 +117,9 @@ fn run_seeded_sweeps(
         .collect::<Result<Vec<_>, Error>>()?;
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let started = Instant::now();
-    let mut sweeps = Vec::new();
+    // Per member, each case's numbers and its summary for seeds.json, in the cases' order.
+    let mut sweeps: Vec<Vec<CutNumbers>> = Vec::new();
+    let mut summaries: Vec<Vec<serde_json::Value>> = Vec::new();
     let mut case_files = Vec::new();
     for ((member, folder), cases) in members
         .members
@@ -119,24 +128,56 @@ fn run_seeded_sweeps(
         .zip(&member_cases)
     {
         let seed = member.seed;
-        let block = args.lcm.block_of_seed(&material, seed)?;
-        let files = CaseFiles::new(
-            &args.out.join(folder),
-            plan.folders.clone(),
-            case_scenes(&material, cases, seed, args.lcm.block_mm()),
-            None,
-        )?;
-        let sweep = with_spinner(&format!("{folder}: cutting"), || {
-            run_sweep_cases(&material, &block, cases, args.lcm.threads(), &files)
-        })?;
-        case_files.push(files);
-        println!("{folder} ({} disks):", block.len());
-        for r in &sweep.cases {
-            print_cut(r);
+        let dir = args.out.join(folder);
+        let scenes = case_scenes(&material, cases, seed, args.lcm.block_mm());
+        let mut done = Vec::new();
+        for (case, scene) in plan.folders.iter().zip(&scenes) {
+            done.push(if args.resume {
+                finished_cut(&dir.join(case), scene)?
+            } else {
+                None
+            });
         }
-        sweeps.push(sweep);
+        let todo: Vec<usize> = (0..cases.len()).filter(|&k| done[k].is_none()).collect();
+        let mut ran = Vec::new();
+        if todo.is_empty() {
+            println!("{folder}: every case finished before (read from its cut.json)");
+        } else {
+            let block = args.lcm.block_of_seed(&material, seed)?;
+            let files = CaseFiles::new(
+                &dir,
+                todo.iter().map(|&k| plan.folders[k].clone()).collect(),
+                todo.iter().map(|&k| scenes[k].clone()).collect(),
+                None,
+            )?;
+            let todo_cases: Vec<LcmParams> = todo.iter().map(|&k| cases[k].clone()).collect();
+            let sweep = with_spinner(&format!("{folder}: cutting"), || {
+                run_sweep_cases(&material, &block, &todo_cases, args.lcm.threads(), &files)
+            })?;
+            case_files.push(files);
+            println!("{folder} ({} disks):", block.len());
+            ran = sweep.cases;
+        }
+        let mut ran = ran.into_iter();
+        let (mut numbers, mut summary) = (Vec::new(), Vec::new());
+        for finished in done {
+            let (n, s) = match finished {
+                Some(both) => both,
+                None => {
+                    let r = ran
+                        .next()
+                        .ok_or_else(|| Error::NoResult(format!("{folder}: a case went missing")))?;
+                    (CutNumbers::of(&r), cut_summary(&r))
+                }
+            };
+            print_cut(&n);
+            numbers.push(n);
+            summary.push(s);
+        }
+        sweeps.push(numbers);
+        summaries.push(summary);
     }
-    let means = rockcut::sweep::mean_over_seeds(&sweeps);
+    let means = seed_means(&sweeps);
     println!("mean over {} members:", sweeps.len());
     for m in &means {
         println!(
@@ -159,16 +200,12 @@ fn run_seeded_sweeps(
         "members": members_json(members),
         "mean": means,
         "optimum": optimum,
-        "per_seed": sweeps.iter().map(|s| s.cases.iter().map(cut_summary).collect::<Vec<_>>())
-            .collect::<Vec<_>>(),
+        "per_seed": summaries,
     });
     write_file(&args.out.join("seeds.json"), &to_json(&summary))?;
     if members.members.len() > 1 {
-        let numbers: Vec<Vec<CutNumbers>> = sweeps
-            .iter()
-            .map(|s| s.cases.iter().map(CutNumbers::of).collect())
-            .collect();
-        let ensemble = summarise_sweep(&numbers, Bootstrap::DEFAULT)?;
+        let numbers = &sweeps;
+        let ensemble = summarise_sweep(numbers, Bootstrap::DEFAULT)?;
         print_sweep_summary(members, &ensemble);
         let json = serde_json::json!({
             "kind": "sweep",
@@ -186,7 +223,8 @@ fn run_seeded_sweeps(
             &ensemble.cases,
             Some(&ensemble),
         )?;
-        plot_sweep_ensemble(&args.out, &ensemble, &numbers, sweeps[0].penetration_m)?;
+        let penetration_m = member_cases[0][0].penetration_m;
+        plot_sweep_ensemble(&args.out, &ensemble, numbers, penetration_m)?;
     }
     let scene = cut_scene(
         &material,
@@ -223,6 +261,13 @@ fn run_seeded_sweeps(
 
 pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
     let plan = SweepPlan::new(args)?;
+    if args.resume && !args.ensemble.given() {
+        return Err(Error::invalid(
+            "--resume",
+            "a sweep on one block",
+            "--resume with --seeds, --members or --shifts-mm (a plain sweep is run again)",
+        ));
+    }
     if args.ensemble.given() {
         let members = args.ensemble.plan_or_one_seed(args.lcm.run.seed)?;
         return run_seeded_sweeps(args, &members, &plan);
@@ -254,7 +299,7 @@ pub(crate) fn run_sweep_command(args: &SweepArgs) -> Result<(), Error> {
         args.lcm.rate_scale
     );
     for r in &sweep.cases {
-        print_cut(r);
+        print_cut(&CutNumbers::of(r));
     }
     match &sweep.optimum {
         Some(o) => println!(
