@@ -186,6 +186,8 @@ typedef struct rockcut_optimum {
 // Forces are therefore per metre of depth and energies in J per metre (PFC2D convention).
 #define ROCKCUT_DEPTH_M 1.0
 
+
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -183,10 +183,10 @@ pub struct Bootstrap {
     pub confidence: Real,
 }
 
-impl Bootstrap {
-    /// The most resamples accepted.
-    pub const MAX_RESAMPLES: usize = 1_000_000;
+/// The most resamples a bootstrap accepts.
+pub const MAX_BOOTSTRAP_RESAMPLES: usize = 1_000_000;
 
+impl Bootstrap {
     /// 2000 resamples (the percentile interval's ends then move by well under a tenth of its
     /// width between generators), seed 1, 95 %.
     pub const DEFAULT: Bootstrap = Bootstrap {
@@ -225,11 +225,11 @@ pub fn bootstrap_percentile<T>(
     if members.len() == 1 {
         return Err(one_value(field, "a bootstrap interval"));
     }
-    if !(1..=Bootstrap::MAX_RESAMPLES).contains(&settings.resamples) {
+    if !(1..=MAX_BOOTSTRAP_RESAMPLES).contains(&settings.resamples) {
         return Err(Error::invalid(
             "bootstrap resamples",
             settings.resamples,
-            &format!("1 to {}", Bootstrap::MAX_RESAMPLES),
+            &format!("1 to {}", MAX_BOOTSTRAP_RESAMPLES),
         ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);

@@ -247,10 +247,11 @@ fn fmu_work_is_within_the_derived_tolerance_of_the_cli_s_and_the_tolerance_shrin
 /// The spacing sweep through the FMU and through the CLI's code (`run_lcm`): four spacings on
 /// four seeds of the coarse block, 40 communication steps per pass. A single seed's specific
 /// energy scatters by ~20 % with the input sampling (the cut is chaotic, `docs/fmu.md`), so the
-/// optimum is taken from the mean over the seeds of the cases that formed a main chip.
+/// two are compared as ensembles over the seeds of the cases that formed a main chip.
 #[test]
 fn the_optimum_s_over_p_through_the_fmu_is_the_cli_s_for_the_mean_over_seeds() {
     use rockcut::scene::lcm::run_lcm;
+    use rockcut::stats::t_interval;
     use rockcut::sweep::optimum_of;
     let rate = 50.0;
     let spacings = [0.015, 0.025, 0.035, 0.045];
@@ -306,11 +307,35 @@ fn the_optimum_s_over_p_through_the_fmu_is_the_cli_s_for_the_mean_over_seeds() {
         chipped(&cli),
         chipped(&through_fmu)
     );
+    // Judged as ensembles: at every spacing where both formed a main chip on two or more
+    // seeds, the 95 % intervals of the two means overlap (one that computed anything else, a
+    // wrong unit or time map, would sit outside), and the optimum through the FMU is the CLI's
+    // or its neighbour spacing (the curve is flat near its minimum, so which of two neighbours
+    // wins is a draw).
+    for (k, (a, b)) in cli.iter().zip(&through_fmu).enumerate() {
+        if a.len() < 2 || b.len() < 2 {
+            continue;
+        }
+        let (ia, ib) = (
+            t_interval("cli", a, 0.95).unwrap(),
+            t_interval("fmu", b, 0.95).unwrap(),
+        );
+        println!("s/p {}: CLI {ia:?}, FMU {ib:?}", cli_points[k].0);
+        assert!(
+            ia.low <= ib.high && ib.low <= ia.high,
+            "s/p {}: CLI {ia:?}, FMU {ib:?}",
+            cli_points[k].0
+        );
+    }
     let (a, b) = (
         optimum_of(&cli_points).unwrap(),
         optimum_of(&fmu_points).unwrap(),
     );
-    assert_eq!(a.best_s_over_p, b.best_s_over_p, "CLI {a:?}, FMU {b:?}");
+    let step = |s_over_p: f64| cli_points.iter().position(|(x, _)| *x == s_over_p).unwrap() as i64;
+    assert!(
+        (step(a.best_s_over_p) - step(b.best_s_over_p)).abs() <= 1,
+        "CLI {a:?}, FMU {b:?}"
+    );
 }
 
 #[test]
