@@ -8,8 +8,8 @@ use crate::dem::math::Real;
 use crate::error::{Error, Result};
 use crate::scene::lcm::{Chipping, LcmResult};
 use crate::stats::{
-    Bootstrap, BootstrapInterval, CONFIDENCE_95, Proportion, Summary, bootstrap_percentile,
-    wilson_interval,
+    Bootstrap, BootstrapInterval, CONFIDENCE_95, Equivalence, Interval, Proportion, Summary,
+    bootstrap_percentile, equivalence, welch_interval, wilson_interval,
 };
 use crate::sweep::{Optimum, SeedMean, mean_of_points, optimum_of_means};
 use serde::{Deserialize, Serialize};
@@ -308,6 +308,79 @@ pub struct SweepEnsemble {
     /// The optimum s/p of the means over resamples of the members (whole sweeps, so each
     /// resample keeps a member's spacings together).
     pub optimum_s_over_p_bootstrap: BootstrapInterval,
+}
+
+/// One quantity of a candidate ensemble against a reference ensemble of the same case: the
+/// difference of the means as a fraction of the reference's mean, its 95 % Welch interval (the
+/// reference's mean taken as exact in the ratio), and what that interval says against a band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuantityDifference {
+    pub quantity: String,
+    pub reference_mean: Real,
+    pub candidate_mean: Real,
+    pub reference_members: usize,
+    pub candidate_members: usize,
+    /// `(candidate − reference) / |reference|`.
+    pub relative_difference: Real,
+    pub relative_interval: Interval,
+    pub verdict: Equivalence,
+}
+
+/// Every quantity that both ensembles of one case give on two or more members each, against
+/// `band` (a fraction: 0.1 for ±10 %). Quantities with fewer members on either side (a main
+/// chip that formed once) are left out.
+pub fn compare_cases(
+    reference: &CaseEnsemble,
+    candidate: &CaseEnsemble,
+    band: Real,
+) -> Result<Vec<QuantityDifference>> {
+    if !(band.is_finite() && band > 0.0 && band < 10.0) {
+        return Err(Error::invalid(
+            "band",
+            band,
+            "a fraction above 0 and below 10 (0.1 for ±10 %)",
+        ));
+    }
+    if reference.spacing_m != candidate.spacing_m {
+        return Err(Error::invalid(
+            "spacing_m",
+            format!(
+                "{} m against {} m",
+                candidate.spacing_m, reference.spacing_m
+            ),
+            "the same case in both ensembles",
+        ));
+    }
+    let mut out = Vec::new();
+    for r in &reference.quantities {
+        let Some(c) = candidate.quantity(&r.quantity) else {
+            continue;
+        };
+        let (Some(rs), Some(cs)) = (r.summary, c.summary) else {
+            continue;
+        };
+        let (rs, cs) = (rs.spread, cs.spread);
+        if rs.n < 2 || cs.n < 2 || rs.mean == 0.0 {
+            continue;
+        }
+        let d = welch_interval(&rs, &cs, CONFIDENCE_95)?;
+        let scale = rs.mean.abs();
+        let relative_interval = Interval {
+            low: d.low / scale,
+            high: d.high / scale,
+        };
+        out.push(QuantityDifference {
+            quantity: r.quantity.clone(),
+            reference_mean: rs.mean,
+            candidate_mean: cs.mean,
+            reference_members: rs.n,
+            candidate_members: cs.n,
+            relative_difference: (cs.mean - rs.mean) / scale,
+            relative_interval,
+            verdict: equivalence(relative_interval, band),
+        });
+    }
+    Ok(out)
 }
 
 /// Summarises sweeps of the same spacings, one per member (at least two), in the members'

@@ -309,6 +309,64 @@ fn check_sample(field: &str, values: &[Real]) -> Result<()> {
     Ok(())
 }
 
+/// The interval of the difference of two means, `b.mean − a.mean`, by Welch's t (unequal
+/// variances; degrees of freedom by Welch–Satterthwaite): the difference of two ensembles'
+/// means, a speed knob's error against a reference. Each sample needs two values or more.
+pub fn welch_interval(a: &Spread, b: &Spread, confidence: Real) -> Result<Interval> {
+    check_confidence(confidence)?;
+    for (field, s) in [("reference", a), ("candidate", b)] {
+        if s.n < 2 {
+            return Err(one_value(field, "the interval of a difference"));
+        }
+    }
+    let (va, vb) = (
+        a.std_dev.powi(2) / a.n as Real,
+        b.std_dev.powi(2) / b.n as Real,
+    );
+    let difference = b.mean - a.mean;
+    let se2 = va + vb;
+    if se2 == 0.0 {
+        // Two samples without scatter: the difference is known exactly.
+        return Ok(Interval {
+            low: difference,
+            high: difference,
+        });
+    }
+    let df = se2 * se2 / (va * va / (a.n - 1) as Real + vb * vb / (b.n - 1) as Real);
+    let t = StudentsT::new(0.0, 1.0, df)
+        .map_err(|e| Error::invalid("degrees of freedom", df, &e.to_string()))?
+        .inverse_cdf(0.5 + 0.5 * confidence);
+    let half = t * se2.sqrt();
+    Ok(Interval {
+        low: difference - half,
+        high: difference + half,
+    })
+}
+
+/// What an interval of a difference says against a band `±band` (the same units).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Equivalence {
+    /// The whole interval lies inside the band: equivalent within it.
+    Equivalent,
+    /// The whole interval lies outside the band: different by more than it.
+    Different,
+    /// The interval crosses an edge of the band: more members are needed to tell.
+    Undecided,
+}
+
+/// The equivalence test: "within ±band" only when the whole interval lies inside, never
+/// because it contains zero.
+pub fn equivalence(difference: Interval, band: Real) -> Equivalence {
+    if difference.low >= -band && difference.high <= band {
+        Equivalence::Equivalent
+    } else if difference.high < -band || difference.low > band {
+        Equivalence::Different
+    } else {
+        Equivalence::Undecided
+    }
+}
+
 fn check_confidence(confidence: Real) -> Result<()> {
     if !(confidence > 0.0 && confidence < 1.0) {
         return Err(Error::invalid(
@@ -463,5 +521,54 @@ mod tests {
         assert!(
             bootstrap_percentile("x", &[1.0, 2.0], |_| Some(f64::NAN), Bootstrap::DEFAULT).is_err()
         );
+    }
+    #[test]
+    fn welch_interval_of_two_samples_worked_by_hand() {
+        // n = 5 each, s = 2 each, means 10 and 12: se² = 4/5 + 4/5 = 1.6, df = 1.6² / (0.8²/4
+        // + 0.8²/4) = 8, t(0.975, 8) = 2.306004, half-width 2.306004 · √1.6 = 2.916892.
+        let a = Spread {
+            n: 5,
+            mean: 10.0,
+            std_dev: 2.0,
+            min: 7.0,
+            max: 13.0,
+        };
+        let b = Spread {
+            n: 5,
+            mean: 12.0,
+            std_dev: 2.0,
+            min: 9.0,
+            max: 15.0,
+        };
+        let d = welch_interval(&a, &b, 0.95).unwrap();
+        assert!((d.low - (2.0 - 2.916892)).abs() < 1e-5, "{d:?}");
+        assert!((d.high - (2.0 + 2.916892)).abs() < 1e-5, "{d:?}");
+        // Unequal variances: n 4, s 2 against n 5, s 3: se² = 1 + 1.8 = 2.8, df = 2.8² / (1/3
+        // + 1.8²/4) = 6.857; the interval is wider than with the pooled df of 7.
+        let c = Spread {
+            n: 5,
+            mean: 12.0,
+            std_dev: 3.0,
+            min: 8.0,
+            max: 16.0,
+        };
+        let a4 = Spread { n: 4, ..a };
+        let w = welch_interval(&a4, &c, 0.95).unwrap();
+        let pooled7 = t_quantile(7, 0.975).unwrap() * 2.8_f64.sqrt();
+        assert!(
+            w.half_width() > pooled7 && w.half_width() < 1.01 * pooled7,
+            "{w:?}"
+        );
+        assert!(welch_interval(&Spread { n: 1, ..a }, &b, 0.95).is_err());
+    }
+
+    #[test]
+    fn equivalence_needs_the_whole_interval_inside_the_band() {
+        let i = |low, high| Interval { low, high };
+        assert_eq!(equivalence(i(-0.05, 0.08), 0.1), Equivalence::Equivalent);
+        // Containing zero is not enough.
+        assert_eq!(equivalence(i(-0.15, 0.05), 0.1), Equivalence::Undecided);
+        assert_eq!(equivalence(i(0.12, 0.30), 0.1), Equivalence::Different);
+        assert_eq!(equivalence(i(-0.30, -0.11), 0.1), Equivalence::Different);
     }
 }

@@ -159,6 +159,47 @@ fn an_ensemble_is_its_members_run_alone_on_one_and_two_threads() {
             > 0.0
     );
 
+    // `compare`: the ensemble against itself differs by exactly nothing, with Welch's
+    // interval of two equal samples of 3 (df 4, t(0.975, 4) = 2.776445):
+    // ± 2.776445 · √(2 s² / 3) / mean; inside a wide band that is "equivalent", and against
+    // a band narrower than the interval "undecided", never "equivalent" for containing zero.
+    let (a, b) = (
+        dir.join("ensemble-1/ensemble.json"),
+        dir.join("ensemble-2/ensemble.json"),
+    );
+    let compare = |band: &str, out: &Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rockcut"));
+        c.arg("compare")
+            .arg("--reference")
+            .arg(&a)
+            .arg("--candidate")
+            .arg(&b)
+            .args(["--band-percent", band, "--out"])
+            .arg(out);
+        run(c);
+        json(out)["cases"][0]["differences"].clone()
+    };
+    let wide = compare("900", &dir.join("wide.json"));
+    let total = wide
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["quantity"] == "total_work_j_per_m")
+        .unwrap();
+    assert_eq!(total["relative_difference"], 0.0);
+    let half = 2.776_445 * (2.0 * sd * sd / 3.0).sqrt() / mean;
+    let high = total["relative_interval"]["high"].as_f64().unwrap();
+    assert!((high - half).abs() < 1e-5 * half, "{high} vs {half}");
+    assert_eq!(total["verdict"], "equivalent");
+    let narrow = compare("0.001", &dir.join("narrow.json"));
+    assert!(
+        narrow
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|d| d["verdict"] == "undecided")
+    );
+
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -8,6 +8,7 @@ mod args;
 mod bench;
 mod calibrate;
 mod chips;
+mod compare;
 mod cut;
 mod ensemble;
 mod governing;
@@ -20,6 +21,7 @@ use bench::{BenchArgs, run_bench};
 use calibrate::{CalibrateArgs, CheckArgs, GenerateArgs, run_calibrate, run_check, run_generate};
 use chips::{ChipsArgs, run_chips};
 use clap::{Parser, Subcommand};
+use compare::{CompareArgs, run_compare};
 use cut::{CutArgs, run_cut};
 use governing::{FitArgs, PredictArgs, run_fit, run_predict};
 use std::process::ExitCode;
@@ -66,6 +68,10 @@ enum Command {
     /// from its saved final state, without cutting again.
     #[command(allow_negative_numbers = true)]
     Chips(ChipsArgs),
+    /// Judge a candidate ensemble against a reference ensemble of the same cases (their
+    /// `ensemble.json`): each quantity's difference of means with its 95 % interval, and whether
+    /// it is within a band.
+    Compare(CompareArgs),
     /// The optimum s/p of a rock from its σc, E and G_IC (or K_IC) and the tip width, by the
     /// paper's governing equation s/p = c σc² t / (E G_IC).
     #[command(allow_negative_numbers = true)]
@@ -88,6 +94,7 @@ fn main() -> ExitCode {
         Command::Cut(args) => run_cut(&args),
         Command::Sweep(args) => run_sweep_command(&args),
         Command::Chips(args) => run_chips(&args),
+        Command::Compare(args) => run_compare(&args),
         Command::Predict(args) => run_predict(&args),
         Command::Fit(args) => run_fit(&args),
         Command::Bench(args) => run_bench(&args),
