@@ -71,7 +71,7 @@ fn bonds_start_far_below_their_breaking_overlap_and_every_disk_has_two() {
         // Bonding at a low stress raises the porosity a little from the packing's target; it
         // is what a frictionless packing of these radii has when it just carries load.
         assert!(
-            s.porosity > material.porosity && s.porosity < material.porosity + 0.06,
+            s.porosity > material.porosity && s.porosity < material.porosity + 0.05,
             "porosity {}",
             s.porosity
         );

@@ -21,17 +21,6 @@ pub(super) const BONDS_HELD: u32 = 2;
 /// left as it is (and removed if it has fewer than `BONDS_HELD` neighbours).
 pub(super) const MAX_GROWTH: Real = 1.5;
 
-/// What the floaters' growth did.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(super) struct Growth {
-    /// Floaters grown until they touch three neighbours.
-    pub grown: usize,
-    /// Floaters no disk within `MAX_GROWTH` could hold.
-    pub left: usize,
-    /// Largest radius factor of a grown floater.
-    pub largest_factor: Real,
-}
-
 /// Numbers of neighbours within `gap_m` of every particle: particles only, and walls included.
 pub(super) fn neighbours_within(sim: &Simulation, gap_m: Real) -> (Vec<u32>, Vec<u32>) {
     let p = &sim.particles;
@@ -50,7 +39,7 @@ pub(super) fn neighbours_within(sim: &Simulation, gap_m: Real) -> (Vec<u32>, Vec
 /// neighbours within `gap_m` or fewer than `BONDS_HELD` particle neighbours. A grown floater
 /// is a neighbour like any other for the ones after it; no growth overlaps anything, so no
 /// particle loses a contact.
-pub(super) fn grow_floaters(sim: &mut Simulation, gap_m: Real) -> Growth {
+pub(super) fn grow_floaters(sim: &mut Simulation, gap_m: Real) {
     let (particles, total) = neighbours_within(sim, gap_m);
     let floaters: Vec<usize> = (0..sim.particles.len())
         .filter(|&k| total[k] < CONTACTS_HELD || particles[k] < BONDS_HELD)
@@ -58,7 +47,6 @@ pub(super) fn grow_floaters(sim: &mut Simulation, gap_m: Real) -> Growth {
     let reach = 2.0 * MAX_GROWTH * sim.particles.radius.iter().cloned().fold(0.0, Real::max);
     let mut by_x: Vec<usize> = (0..sim.particles.len()).collect();
     by_x.sort_by(|&a, &b| sim.particles.pos[a].x.total_cmp(&sim.particles.pos[b].x));
-    let mut growth = Growth::default();
     for k in floaters {
         let (c, r) = (sim.particles.pos[k], sim.particles.radius[k]);
         // Every disk the grown floater could reach (its centre stays inside it).
@@ -70,17 +58,13 @@ pub(super) fn grow_floaters(sim: &mut Simulation, gap_m: Real) -> Growth {
             .map(|&j| (sim.particles.pos[j] - c, sim.particles.radius[j]))
             .filter(|&(d, rj)| d.norm() - rj < 2.0 * MAX_GROWTH * r)
             .collect();
-        match smallest_holding_disk(&near, &sim.walls, c, r) {
-            Some((centre, radius)) => {
-                sim.particles.pos[k] = c + centre;
-                sim.particles.radius[k] = radius;
-                growth.grown += 1;
-                growth.largest_factor = growth.largest_factor.max(radius / r);
-            }
-            None => growth.left += 1,
+        // A floater no disk can hold stays as it is (and goes if it has fewer than two
+        // neighbours).
+        if let Some((centre, radius)) = smallest_holding_disk(&near, &sim.walls, c, r) {
+            sim.particles.pos[k] = c + centre;
+            sim.particles.radius[k] = radius;
         }
     }
-    growth
 }
 
 /// The smallest disk of radius in `[r, MAX_GROWTH r]` that touches three of the disks `near`
